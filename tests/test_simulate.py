@@ -112,3 +112,22 @@ def test_simulate_many_equals_single_runs():
         simulate_many(P, (300.0, -1.0))
     with pytest.raises(ValueError, match="workers="):
         simulate_many(P, (300.0, 350.0), workers=0)
+
+
+def test_wheelset_inertia_option_validated_and_paper_iteration_converges_without_it():
+    """Without the wheelset inertia the paper's (lagged) iteration has no added mass: it
+    converges to the monolithic answer of the same model (READING.md's prototype finding)."""
+    from ttb.studies import as_published_parameters
+
+    with pytest.raises(ValueError, match="wheelset_inertia"):
+        simulate(speed_kmh=350.0, wheelset_inertia="no")
+    p = as_published_parameters()
+    mono = simulate(p, 350.0, wheelset_inertia=False)
+    it = simulate(p, 350.0, method="iteration", form="paper", wheelset_inertia=False,
+                      )
+    a, b = mono["bridge_midspan_acc"], it["bridge_midspan_acc"]
+    assert np.linalg.norm(a - b) / np.linalg.norm(a) < 1e-6
+    assert it.info["wheelset_inertia"] is False
+    full = simulate(p, 350.0)
+    # the wheelset mass is inertia carried by the rail: dropping it changes the response
+    assert np.max(np.abs(full["wheel_rail_force"] - mono["wheel_rail_force"])) > 1e3

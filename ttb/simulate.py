@@ -62,7 +62,8 @@ LOADS = ("interaction", "moving_force")
 SIGNALS = ("bridge_midspan_disp", "bridge_midspan_acc", "rail_mid_acc", "sleeper_mid_acc",
            "car1_acc", "excitation_midspan", "ballast_force_midspan", "wheel_rail_force")
 _OPTIONS = ("form", "criterion", "tol", "max_iter", "relaxation", "newmark", "t_end",
-            "progress", "track", "dt", "l_re", "store", "substeps", "engine")
+            "progress", "track", "dt", "l_re", "store", "substeps", "engine",
+            "wheelset_inertia")
 
 #: Largest rail-element Courant number ``V dt / l_re`` at which average-acceleration Newmark
 #: stays stable with the moving-mass terms (Floquet analysis of the wheel on the periodic
@@ -190,6 +191,9 @@ def _validate(method, loads, speed_kmh, options) -> dict[str, Any]:
     o.setdefault("store", "signals")
     o.setdefault("substeps", "auto")
     o.setdefault("engine", "auto")
+    o.setdefault("wheelset_inertia", True)
+    if o["wheelset_inertia"] not in (True, False):
+        raise ValueError(f"wheelset_inertia={o['wheelset_inertia']!r} must be True or False")
     if not (o["substeps"] == "auto" or (isinstance(o["substeps"], int)
                                         and 1 <= o["substeps"] <= 64)):
         raise ValueError(f"substeps={o['substeps']!r} must be 'auto' or an integer in [1, 64]")
@@ -247,8 +251,14 @@ def build_problem(
     t_end: float | None = None,
     newmark: tuple[float, float] | None = None,
     track: bool = True,
+    wheelset_inertia: bool = True,
 ) -> tuple[ContactProblem, Any]:
-    """Assemble the :class:`ContactProblem` of a crossing (model, kinematics, irregularity)."""
+    """Assemble the :class:`ContactProblem` of a crossing (model, kinematics, irregularity).
+
+    ``wheelset_inertia=False`` drops the inertia ``-m_w z_w''`` of the wheelsets from the
+    wheel-rail force (Eq. 18) while keeping their weight in the static load: the variant of
+    READING.md's prototype ("without wheelset inertia"), for comparison only.
+    """
     from ttb.irregularity import generate_irregularity, wheel_irregularity_kinematics
     from ttb.vehicle import train_matrices
 
@@ -284,7 +294,8 @@ def build_problem(
         tm = train_matrices(veh)
         kw = {"Mt": tm.M, "Ct": tm.C, "Kt": tm.K, "T": tm.T}
     prob = ContactProblem(model.M, model.C, model.K, model.rail_interpolation, t, V, x_w,
-                          z, zd, zdd, W, veh.m_w, veh.c_1, veh.k_1, beta=beta, gamma=gamma,
+                          z, zd, zdd, W, veh.m_w if wheelset_inertia else 0.0, veh.c_1,
+                          veh.k_1, beta=beta, gamma=gamma,
                           probes=probes, **kw)
     return prob, model
 
@@ -380,7 +391,9 @@ def simulate(
         every ``dt`` -- "auto" keeps average-acceleration Newmark below the Courant number
         :data:`COURANT_MAX` (``V dt / l_re``) beyond which the moving-mass terms make it
         unstable (``info["substeps"]``, ``info["courant"]``); ``engine`` ("auto" | "numba" |
-        "numpy": compiled or pure-NumPy time loop, same results to round-off).
+        "numpy": compiled or pure-NumPy time loop, same results to round-off);
+        ``wheelset_inertia`` (True; False drops ``-m_w z_w''`` from Eq. 18 but keeps the
+        static load -- READING.md's comparison variant).
 
     Returns
     -------
@@ -414,10 +427,11 @@ def simulate(
     if t_end is None:  # the same output grid whatever the substeps
         t_end = round(default_t_end(params, speed_kmh / 3.6) / dt_out) * dt_out
     prob, model = build_problem(p_int, speed_kmh, loads, irregularity, seed, t_end,
-                                o["newmark"], o["track"])
+                                o["newmark"], o["track"], o["wheelset_inertia"])
     info: dict[str, Any] = {"method": method, "loads": loads, "speed_kmh": float(speed_kmh),
                             "dt": dt_out, "substeps": n_sub, "dt_integration": prob.dt,
                             "courant": courant, "newmark": (prob.beta, prob.gamma),
+                            "wheelset_inertia": bool(o["wheelset_inertia"]),
                             "n_dof": prob.n_tb + prob.n_t, "n_dof_track": prob.n_tb,
                             "n_dof_train": prob.n_t, "irregularity": bool(irregularity),
                             "seed": seed,
