@@ -1,0 +1,494 @@
+"""Command line: ``python -m ttb simulate | sweep | figure``.
+
+Examples
+--------
+::
+
+    python -m ttb simulate --speed 350 --out run.npz
+    python -m ttb sweep 90:720:5 --jobs 2 --out sweep.npz --cache-dir .ttb-cache
+    python -m ttb figure 6 --out fig6.png
+    python -m ttb simulate --help
+
+``simulate`` writes an ``.npz`` holding ``t``, every signal of :class:`ttb.Result`, ``info``
+(JSON string) and ``params`` (JSON string of the parameters used) and prints a short summary.
+``sweep`` writes ``speeds_kmh`` and ``energy_<signal>`` (Eq. 5 of [1], ``sum x^2 dt``) per
+speed for every 1-D signal (``band_energy_<signal>`` too with ``--band``), with a tqdm progress
+bar on stderr. ``figure`` draws Figure N of [1] with :func:`ttb.figures.make_figure`.
+
+Model setting (``--setting``, ``--params``): without a parameter file the default is
+``recommended`` (the book's converged setting, :func:`ttb.recommended_parameters`: 0.64 m rail
+elements, 0.5 ms step); ``paper`` / ``as-published`` is Tables 1-3 as printed (3.2 m, 1 ms).
+With ``--params FILE`` (``.toml`` or ``.json``, sections as :class:`ttb.Params`, see
+:func:`ttb.load_params`) the file's values are used as they are, unless ``--setting
+recommended`` is also given, which then replaces the mesh, step and Newmark parameters.
+
+Bad arguments give an argparse error naming the argument and the allowed values (exit status
+2); a numerical failure (:class:`ttb.TTBError`) exits with status 1.
+
+References
+----------
+.. [1] Wu, Z.; Zhang, N.; Yao, J.; Poliakov, V. Appl. Sci. 2022, 12, 5929.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import tempfile
+import time
+import tomllib
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = ["main", "build_parser", "parse_speeds", "SETTINGS", "SPEED_LIMITS_KMH"]
+
+SETTINGS = ("recommended", "as-published", "paper")
+#: Speeds the command line accepts (km/h): ``0 < V <= 1000``, as :func:`ttb.simulate`.
+SPEED_LIMITS_KMH = (0.0, 1000.0)
+_MAX_SPEEDS = 10_000
+_FIGURE_FORMATS = (".png", ".pdf", ".svg", ".jpg", ".jpeg", ".eps", ".ps", ".tif", ".tiff",
+                   ".webp")
+
+
+# ------------------------------------------------------------------------------------------
+# Argument types (argparse turns ArgumentTypeError into "argument --x: message", exit 2)
+# ------------------------------------------------------------------------------------------
+def _speed(text: str) -> float:
+    lo, hi = SPEED_LIMITS_KMH
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not a number; give the speed in km/h in ({lo:g}, {hi:g}]") from None
+    if not (math.isfinite(v) and lo < v <= hi):
+        raise argparse.ArgumentTypeError(f"{text} km/h is outside ({lo:g}, {hi:g}] km/h")
+    return v
+
+
+def parse_speeds(text: str) -> tuple[float, ...]:
+    """Speeds from ``START:STOP:STEP`` (STOP included when on the grid), ``a,b,c`` or ``a``.
+
+    >>> parse_speeds("90:120:10")
+    (90.0, 100.0, 110.0, 120.0)
+    >>> parse_speeds("195,292.5,585")
+    (195.0, 292.5, 585.0)
+    """
+    lo, hi = SPEED_LIMITS_KMH
+    text = text.strip()
+    hint = "e.g. 90:720:5 (START:STOP:STEP in km/h) or 195,292.5,585"
+    if ":" in text:
+        parts = text.split(":")
+        if len(parts) != 3:
+            raise argparse.ArgumentTypeError(
+                f"{text!r} must be START:STOP:STEP with three numbers, {hint}")
+        try:
+            start, stop, step = (float(p) for p in parts)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"{text!r}: START, STOP and STEP must be numbers, {hint}") from None
+        if not all(math.isfinite(x) for x in (start, stop, step)):
+            raise argparse.ArgumentTypeError(f"{text!r}: values must be finite, {hint}")
+        if step <= 0:
+            raise argparse.ArgumentTypeError(f"{text!r}: STEP={step:g} must be > 0 km/h")
+        if stop < start:
+            raise argparse.ArgumentTypeError(
+                f"{text!r}: STOP={stop:g} must be >= START={start:g} km/h")
+        n = math.floor((stop - start) / step + 1e-9) + 1
+        if n > _MAX_SPEEDS:
+            raise argparse.ArgumentTypeError(
+                f"{text!r} gives {n} speeds; at most {_MAX_SPEEDS} are allowed")
+        speeds = tuple(round(start + i * step, 9) for i in range(n))
+    else:
+        items = [p for p in text.split(",") if p.strip()]
+        if not items:
+            raise argparse.ArgumentTypeError(f"no speed given, {hint}")
+        try:
+            speeds = tuple(float(p) for p in items)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"{text!r} must be numbers separated by commas, {hint}") from None
+        if len(set(speeds)) != len(speeds):
+            raise argparse.ArgumentTypeError(f"{text!r}: a speed appears more than once")
+    for v in speeds:
+        if not (math.isfinite(v) and lo < v <= hi):
+            raise argparse.ArgumentTypeError(
+                f"{text!r}: speed {v:g} km/h is outside ({lo:g}, {hi:g}] km/h")
+    return speeds
+
+
+def _positive_int(lo: int, hi: int):
+    def parse(text: str) -> int:
+        try:
+            n = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} must be an integer in [{lo}, {hi}]"
+                                             ) from None
+        if not lo <= n <= hi:
+            raise argparse.ArgumentTypeError(f"{n} is outside [{lo}, {hi}]")
+        return n
+    return parse
+
+
+def _t_end(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} must be a time in (0, 100] s") from None
+    if not (math.isfinite(v) and 0 < v <= 100):
+        raise argparse.ArgumentTypeError(f"{text} s is outside (0, 100] s")
+    return v
+
+
+def _band(text: str) -> tuple[float, float]:
+    try:
+        lo, hi = (float(p) for p in text.split(":"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"{text!r} must be F_LO:F_HI in Hz, e.g. 0:15") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo < hi):
+        raise argparse.ArgumentTypeError(f"{text!r} must satisfy 0 <= F_LO < F_HI (Hz)")
+    return lo, hi
+
+
+def _seed(text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} must be an integer") from None
+
+
+# ------------------------------------------------------------------------------------------
+# Parser
+# ------------------------------------------------------------------------------------------
+def _model_options(p: argparse.ArgumentParser) -> None:
+    from ttb.simulate import LOADS, METHODS
+
+    g = p.add_argument_group("model")
+    g.add_argument("--params", metavar="FILE",
+                   help="parameter file (.toml or .json, sections as ttb.Params); default "
+                        "Tables 1-3 of the paper")
+    g.add_argument("--setting", choices=SETTINGS, default=None,
+                   help="discretisation: 'recommended' (0.64 m rail elements, 0.5 ms; the "
+                        "default without --params) or 'as-published'/'paper' (3.2 m, 1 ms, "
+                        "or the file's values with --params)")
+    g.add_argument("--method", choices=METHODS, default="monolithic",
+                   help="solver (default: %(default)s)")
+    g.add_argument("--loads", choices=LOADS, default="interaction",
+                   help="train model (default: %(default)s)")
+    g.add_argument("--no-irregularity", dest="irregularity", action="store_false",
+                   help="smooth rail (no German-PSD irregularity)")
+    g.add_argument("--seed", type=_seed, default=0,
+                   help="seed of the irregularity phases (default: %(default)s)")
+    g.add_argument("--no-wheelset-inertia", dest="wheelset_inertia", action="store_false",
+                   help="drop the wheelset inertia -m_w z_w'' from the wheel force (Eq. 18)")
+    g.add_argument("--t-end", type=_t_end, default=None, metavar="SECONDS",
+                   help="end of the simulated time, in (0, 100] s (default: the last wheel "
+                        "off the rail plus the free decay)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``python -m ttb`` argument parser (sub-commands simulate, sweep, figure)."""
+    ap = argparse.ArgumentParser(
+        prog="python -m ttb",
+        description="Train-track-bridge simulations and the figures of Wu et al. (2022), "
+                    "Appl. Sci. 12:5929.",
+        epilog="Run 'python -m ttb COMMAND --help' for the options of each command.")
+    from ttb import __version__
+
+    ap.add_argument("--version", action="version", version=f"ttb {__version__}")
+    sub = ap.add_subparsers(dest="command", metavar="COMMAND", required=True)
+
+    s = sub.add_parser("simulate", help="one train passage at one speed -> .npz",
+                       description="Simulate the eight-car train crossing the track-bridge "
+                                   "at one speed and save every signal.")
+    s.add_argument("--speed", type=_speed, default=350.0, metavar="KMH",
+                   help="train speed in (0, 1000] km/h (default: %(default)s)")
+    s.add_argument("--out", metavar="FILE.npz",
+                   help="output file (.npz): t, every signal, info and params as JSON")
+    s.add_argument("--no-progress", dest="progress", action="store_false",
+                   help="no progress bar on stderr")
+    _model_options(s)
+
+    w = sub.add_parser("sweep", help="many speeds -> signal energy per speed (.npz)",
+                       description="Run the simulation at many speeds and save the signal "
+                                   "energy (Eq. 5) of every signal per speed.")
+    w.add_argument("speeds", type=parse_speeds, metavar="SPEEDS",
+                   help="START:STOP:STEP in km/h (STOP included), e.g. 90:720:5, or a comma "
+                        "list, e.g. 195,292.5,585")
+    w.add_argument("--jobs", type=_positive_int(1, 256), default=None, metavar="N",
+                   help="worker processes (default: all cores; 1: no pool)")
+    w.add_argument("--cache-dir", metavar="DIR",
+                   help="disk cache of the per-speed results (a sweep resumes from it)")
+    w.add_argument("--out", metavar="FILE.npz", help="output file (.npz)")
+    w.add_argument("--band", type=_band, default=None, metavar="F_LO:F_HI",
+                   help="also the energy inside this band (Hz), e.g. 0:15")
+    w.add_argument("--no-progress", dest="progress", action="store_false",
+                   help="no progress bar on stderr")
+    _model_options(w)
+
+    f = sub.add_parser("figure", help="draw Figure N of the paper -> image file",
+                       description="Draw Figure N (1-10) of the paper with "
+                                   "ttb.figures.make_figure.")
+    from ttb.figures import FIGURE_NUMBERS
+
+    f.add_argument("number", type=int, choices=FIGURE_NUMBERS, metavar="N",
+                   help=f"figure number, one of {', '.join(map(str, FIGURE_NUMBERS))}")
+    f.add_argument("--out", metavar="FILE",
+                   help="output image (.png, .pdf, .svg, ...; default figN.png)")
+    f.add_argument("--dpi", type=_positive_int(20, 1200), default=150,
+                   help="resolution of raster formats (default: %(default)s)")
+    g = f.add_argument_group("model")
+    g.add_argument("--params", metavar="FILE", help="parameter file (.toml or .json)")
+    g.add_argument("--setting", choices=SETTINGS, default=None,
+                   help="discretisation (default: the figure's own, the converged setting "
+                        "for Figs. 6-10)")
+    return ap
+
+
+# ------------------------------------------------------------------------------------------
+# Helpers
+# ------------------------------------------------------------------------------------------
+def _subparser(ap: argparse.ArgumentParser, name: str) -> argparse.ArgumentParser:
+    for action in ap._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return action.choices[name]
+    raise KeyError(name)  # pragma: no cover
+
+
+def _load_params(args: argparse.Namespace, p: argparse.ArgumentParser):
+    """Params from --params and --setting (None: the callee's default)."""
+    from ttb.params import load_params
+    from ttb.studies import as_published_parameters, recommended_parameters
+
+    params = None
+    if args.params is not None:
+        path = Path(args.params)
+        if path.suffix not in (".toml", ".json"):
+            p.error(f"argument --params: {args.params!r} must end in .toml or .json")
+        if not path.is_file():
+            p.error(f"argument --params: file {args.params!r} not found")
+        try:
+            params = load_params(path)
+        except (tomllib.TOMLDecodeError, json.JSONDecodeError, UnicodeDecodeError,
+                OSError) as exc:
+            p.error(f"argument --params: cannot read {args.params!r}: {exc}")
+        except (ValueError, TypeError) as exc:
+            p.error(f"argument --params: {args.params!r}: {exc}")
+    setting = args.setting
+    if setting == "recommended" or (setting is None and params is None
+                                    and args.command != "figure"):
+        return recommended_parameters(params)
+    if setting in ("as-published", "paper") and params is None:
+        return as_published_parameters()
+    return params
+
+
+def _check_out(p: argparse.ArgumentParser, out: str | None, suffixes: tuple[str, ...]) -> None:
+    if out is None:
+        return
+    path = Path(out)
+    if path.suffix.lower() not in suffixes:
+        p.error(f"argument --out: {out!r} must end in {', '.join(suffixes)}")
+    if not path.parent.is_dir():
+        p.error(f"argument --out: directory {str(path.parent)!r} does not exist")
+
+
+def _jsonable(x: Any) -> Any:
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    if isinstance(x, np.generic):
+        return x.item()
+    if isinstance(x, (tuple, set)):
+        return list(x)
+    if isinstance(x, Path):
+        return str(x)
+    return repr(x)
+
+
+def _save_npz(path: str | os.PathLike[str], arrays: dict[str, Any]) -> None:
+    """``np.savez_compressed`` to a temporary file in the same folder, then rename."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".npz", dir=path.parent)
+    os.close(fd)
+    try:
+        np.savez_compressed(tmp, **arrays)
+        umask = os.umask(0o022)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; give the usual mode
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _simulate_options(args: argparse.Namespace) -> dict[str, Any]:
+    o: dict[str, Any] = {}
+    if args.t_end is not None:
+        o["t_end"] = args.t_end
+    if not args.wheelset_inertia:
+        o["wheelset_inertia"] = False
+    return o
+
+
+def _tqdm_fraction(desc: str, unit_scale: float = 100.0):
+    """A tqdm bar on stderr fed with fractions in [0, 1]; returns (callback, close)."""
+    from tqdm import tqdm
+
+    bar = tqdm(total=int(unit_scale), desc=desc, unit="%", file=sys.stderr,
+               bar_format="{desc}: {percentage:3.0f}%|{bar}| [{elapsed}<{remaining}]")
+
+    def update(frac: float) -> None:
+        n = min(int(round(frac * unit_scale)), int(unit_scale))
+        if n > bar.n:
+            bar.update(n - bar.n)
+
+    return update, bar.close
+
+
+# ------------------------------------------------------------------------------------------
+# Commands
+# ------------------------------------------------------------------------------------------
+def _cmd_simulate(args: argparse.Namespace, p: argparse.ArgumentParser) -> int:
+    from ttb.params import params_to_dict
+    from ttb.simulate import simulate
+    from ttb.studies import signal_energy
+
+    _check_out(p, args.out, (".npz",))
+    params = _load_params(args, p)
+    opts = _simulate_options(args)
+    close = None
+    if args.progress:
+        opts["progress"], close = _tqdm_fraction(f"simulate {args.speed:g} km/h")
+    try:
+        r = simulate(params, args.speed, method=args.method, loads=args.loads,
+                     irregularity=args.irregularity, seed=args.seed, **opts)
+    except ValueError as exc:
+        p.error(str(exc))
+    finally:
+        if close is not None:
+            close()
+    info = dict(r.info)
+    if args.out:
+        arrays: dict[str, Any] = {"t": r.t, **r.signals,
+                                  "info": np.array(json.dumps(info, default=_jsonable)),
+                                  "params": np.array(json.dumps(params_to_dict(params),
+                                                                default=_jsonable))}
+        _save_npz(args.out, arrays)
+    acc = r["bridge_midspan_acc"]
+    disp = r["bridge_midspan_disp"]
+    dt = float(info["dt"])
+    lines = [
+        f"speed                       {args.speed:g} km/h ({args.method}, {args.loads}, "
+        f"l_re = {params.track.l_re:g} m, dt = {dt * 1e3:g} ms)",
+        f"time steps                  {r.t.size} (t_end = {r.t[-1]:.3f} s, {info['n_dof']} DOFs)",
+        f"peak mid-span acceleration  {np.max(np.abs(acc)):.4e} m/s^2",
+        f"peak mid-span displacement  {np.max(np.abs(disp)) * 1e3:.4f} mm",
+        f"mid-span acc. energy        {signal_energy(acc, dt):.4e} m^2/s^3 (Eq. 5)",
+    ]
+    if "car1_acc" in r.signals:
+        lines.append(f"peak car-body acceleration  {np.max(np.abs(r['car1_acc'])):.4e} m/s^2")
+    if args.method == "iteration":
+        lines.append(f"iterations                  {info.get('iterations')} (converged: "
+                     f"{info.get('converged')})")
+    lines.append(f"wall time                   {info['wall_time']:.2f} s")
+    if args.out:
+        lines.append(f"written                     {args.out}")
+    print("\n".join(lines))
+    return 0
+
+
+def _cmd_sweep(args: argparse.Namespace, p: argparse.ArgumentParser) -> int:
+    from ttb.params import params_to_dict
+    from ttb.sweep import sweep
+
+    _check_out(p, args.out, (".npz",))
+    if args.cache_dir is not None and Path(args.cache_dir).exists() and not Path(
+            args.cache_dir).is_dir():
+        p.error(f"argument --cache-dir: {args.cache_dir!r} exists and is not a directory")
+    params = _load_params(args, p)
+    t0 = time.perf_counter()
+    try:
+        s = sweep(params, args.speeds, method=args.method, loads=args.loads,
+                  irregularity=args.irregularity, seed=args.seed, jobs=args.jobs,
+                  cache_dir=args.cache_dir, progress=bool(args.progress),
+                  **_simulate_options(args))
+    except ValueError as exc:
+        p.error(str(exc))
+    names = [n for n in (s.keep or ()) if n != "wheel_rail_force"]
+    arrays: dict[str, Any] = {"speeds_kmh": s.speeds_kmh}
+    for n in names:
+        arrays[f"energy_{n}"] = s.energy(n)
+        if args.band is not None:
+            arrays[f"band_energy_{n}"] = s.energy(n, band=args.band)
+    if args.band is not None:
+        arrays["band_hz"] = np.array(args.band)
+    if args.out:
+        arrays["info"] = np.array(json.dumps(s.info, default=_jsonable))
+        arrays["params"] = np.array(json.dumps(params_to_dict(s.params), default=_jsonable))
+        _save_npz(args.out, arrays)
+    e = arrays.get("energy_bridge_midspan_acc")
+    lines = [f"speeds                      {s.speeds_kmh.size} ({s.speeds_kmh.min():g}-"
+             f"{s.speeds_kmh.max():g} km/h; computed {s.info.get('n_computed')}, cached "
+             f"{s.info.get('n_cached')})"]
+    if e is not None:
+        i = int(np.argmax(e))
+        lines.append(f"max mid-span acc. energy    {e[i]:.4e} m^2/s^3 at "
+                     f"{s.speeds_kmh[i]:g} km/h")
+    lines.append(f"wall time                   {time.perf_counter() - t0:.2f} s")
+    if args.out:
+        lines.append(f"written                     {args.out}")
+    print("\n".join(lines))
+    return 0
+
+
+def _cmd_figure(args: argparse.Namespace, p: argparse.ArgumentParser) -> int:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ttb.figures import make_figure
+
+    out = args.out or f"fig{args.number}.png"
+    _check_out(p, out, _FIGURE_FORMATS)
+    params = _load_params(args, p)
+    try:
+        fig = make_figure(args.number, params)
+    except NotImplementedError as exc:
+        print(f"python -m ttb figure: error: Figure {args.number} is not available: {exc}",
+              file=sys.stderr)
+        return 1
+    except ValueError as exc:
+        p.error(str(exc))
+    fig.savefig(out, dpi=args.dpi)
+    plt.close(fig)
+    print(f"Figure {args.number} written to {out}")
+    return 0
+
+
+_COMMANDS = {"simulate": _cmd_simulate, "sweep": _cmd_sweep, "figure": _cmd_figure}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line with ``argv`` (default ``sys.argv[1:]``); return the exit status.
+
+    argparse errors raise ``SystemExit(2)`` (after printing the usage and the message on
+    stderr); a :class:`ttb.TTBError` during the computation prints it and returns 1.
+    """
+    from ttb.errors import TTBError
+
+    ap = build_parser()
+    args = ap.parse_args(None if argv is None else list(argv))
+    sub = _subparser(ap, args.command)
+    try:
+        return _COMMANDS[args.command](args, sub)
+    except TTBError as exc:
+        print(f"python -m ttb {args.command}: error: {type(exc).__name__}: {exc}",
+              file=sys.stderr)
+        return 1
