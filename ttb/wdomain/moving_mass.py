@@ -1,0 +1,398 @@
+"""Newmark along the translation ``b`` with the wheelset mass as a moving added mass (LTV).
+
+The wavelet-domain track-bridge equation (Eq. 30 of [1], wheel-rail force of Eq. 32) for the
+coefficients ``U_a(b) = W[u](a, b)`` of every scale ``a``, integrated along ``b`` by Newmark
+(``beta``, ``gamma``) for all scales at once (scales are columns), with the wheelset mass kept
+implicit on the track side as a moving added mass at ``x_w(b)``. For a wheel on the rail with
+Hermite interpolation ``N(x_w)`` (Eq. 23) the rail acceleration under it carries the convective
+terms of a moving point, ``z'' = N U'' + 2 V N_x U' + V^2 N_xx U`` (READING.md, "Known
+hazards"), so the system matrices at step ``b`` are
+
+    M + m_w N^T N,    C + 2 V m_w N^T N_x,    K + V^2 m_w N^T N_xx
+
+(sum over the wheels on the rail) and the load ``f + N^T Q`` with ``Q`` the wheel forces but
+for the implicit ``-m_w z''`` -- the same arithmetic as
+``Stepper(prob, "added_mass")`` of :mod:`ttb.coupling.monolithic`.
+
+Algorithm
+---------
+Acceleration form of Newmark on the constant base ``S0 = M + gamma dt C + beta dt^2 K``
+(one banded Cholesky factor for all columns and all steps). The moving mass adds
+``sum_j N_j^T R_j`` to ``S0`` with ``R_j = m_w (N + 2 gamma dt V N_x + beta dt^2 V^2 N_xx)``,
+a rank-``m`` term (``m`` wheels on the rail), solved by the Woodbury identity:
+
+    y0 = S0^-1 r,   (I + R S0^-1 N^T) lambda = b - R y0,   a = y0 + S0^-1 N^T lambda,
+
+``lambda_j = Q_j - m_w z_j''`` being the contact forces. The capacitance matrix depends on the
+step only, never on the column: it is formed and inverted once per step, before the time loop,
+and applied to all columns. The correction ``S0^-1 N^T lambda`` is either a sum of columns of
+``S0^-1`` at the distinct contact DOFs (precomputed once, ``n x n_c``) or a second banded
+solve, whichever is cheaper at that step (crossover ``n_c`` = twice the half-bandwidth).
+
+A column is identically zero before its start step ``start[s]``: its state before that step
+is zero (``u = v = a = 0``) and ``start[s]`` is its first Newmark step, so the record equals a
+run from rest on the data from ``start[s]`` on; no work is done on it before. With
+``start = 0`` (default) the state before the first grid point is zero and the first grid point
+is already a Newmark step (the b-grid starts in a lead-in where the forcing is negligible).
+
+The time loop is compiled (:mod:`ttb.wdomain._mm_kernel`, numba, no GIL); the columns are
+split into blocks balanced by their number of active steps, one thread per block.
+
+References
+----------
+.. [1] Wu, Z.; Zhang, N.; Yao, J.; Poliakov, V. Wavelet Time-Frequency Analysis on Bridge
+   Resonance in Train-Track-Bridge Interactive System. Appl. Sci. 2022, 12, 5929.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Mapping
+from concurrent.futures import ThreadPoolExecutor
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import ArrayLike, NDArray
+from scipy.linalg import cho_solve_banded, cholesky_banded
+
+from ttb.errors import InstabilityError
+from ttb.track_bridge import to_banded
+
+__all__ = ["integrate_moving_mass"]
+
+
+def _int_array(x: Any, name: str, ndim: int) -> NDArray[np.int64]:
+    a = np.asarray(x)
+    if a.ndim != ndim or (a.size and not np.issubdtype(a.dtype, np.integer)):
+        raise ValueError(f"{name} must be an integer array with {ndim} dimension(s), "
+                         f"got dtype {a.dtype} and shape {a.shape}")
+    return np.ascontiguousarray(a, dtype=np.int64)
+
+
+def _finite_sum(a: NDArray) -> bool:
+    """Cheap finiteness test of a large array (one pass, no temporary)."""
+    return bool(np.isfinite(np.add.reduce(a.ravel()))) if a.size else True
+
+
+def _complex3(x: Any, name: str, shape: tuple[int, int | None, int | None]
+              ) -> NDArray[np.complex128]:
+    a = np.asarray(x)
+    if a.ndim != 3 or a.shape[0] != shape[0] or any(
+            s is not None and a.shape[i] != s for i, s in enumerate(shape)):
+        want = ", ".join("?" if s is None else str(s) for s in shape)
+        raise ValueError(f"{name} must have shape ({want}) [inputs, columns S, steps nb], "
+                         f"got {a.shape}")
+    if not (np.issubdtype(a.dtype, np.complexfloating) or np.issubdtype(a.dtype, np.floating)
+            or np.issubdtype(a.dtype, np.integer)):
+        raise ValueError(f"{name} must be numeric, got dtype {a.dtype}")
+    a = np.ascontiguousarray(a, dtype=np.complex128)
+    if not _finite_sum(a.view(np.float64)):
+        raise ValueError(f"{name} must be finite")
+    return a
+
+
+def _csr(A: Any, name: str, n: int | None) -> sp.csr_matrix:
+    if A is None:
+        if n is None:
+            raise ValueError(f"{name} must be a square matrix, got None")
+        return sp.csr_matrix((n, n))
+    A = sp.csr_matrix(A, dtype=float)
+    if A.shape[0] != A.shape[1] or (n is not None and A.shape[0] != n):
+        raise ValueError(f"{name} must have shape ({n if n is not None else 'n'}, "
+                         f"{n if n is not None else 'n'}), got {A.shape}")
+    if not np.all(np.isfinite(A.data)):
+        raise ValueError(f"{name} must be finite")
+    return A
+
+
+def integrate_moving_mass(
+    M: Any,
+    C: Any,
+    K: Any,
+    dt: float,
+    beta: float,
+    gamma: float,
+    *,
+    forcing_dofs: ArrayLike | None = None,
+    forcing: ArrayLike | None = None,
+    point: tuple[ArrayLike, ArrayLike, ArrayLike, ArrayLike] | None = None,
+    point_forces: ArrayLike | None = None,
+    probes: Mapping[str, tuple[ArrayLike, ArrayLike]] | None = None,
+    kinematics: bool = False,
+    icwt_weights: ArrayLike | None = None,
+    icwt_dofs: ArrayLike | None = None,
+    start: ArrayLike | None = None,
+    m_w: float = 0.0,
+    V: float = 0.0,
+    workers: int | None = None,
+) -> dict[str, Any]:
+    """Newmark along ``b`` of ``S`` wavelet-domain columns with a moving added mass.
+
+    Integrates, for every column ``s`` (a scale), from rest,
+
+        (M + m_w N^T N) U'' + (C + 2 V m_w N^T N_x) U' + (K + V^2 m_w N^T N_xx) U
+            = E_f F_s(b) + N^T Q_s(b)
+
+    on the uniform b-grid of step ``dt`` (Eq. 30 of [1] with the wheel-rail force of Eq. 32
+    applied as ``N^T Q``, the wheelset inertia implicit; see the module docstring).
+
+    Parameters
+    ----------
+    M, C, K : sparse or dense (n, n)
+        Track-bridge mass, damping (``None``: zero) and stiffness; ``S0 = M + gamma dt C +
+        beta dt^2 K`` must be symmetric positive definite and banded.
+    dt : float
+        Step of the b-grid (s), > 0.
+    beta, gamma : float
+        Newmark parameters (``beta >= 0``, ``gamma >= 0``).
+    forcing_dofs : int (m_in,), optional
+        DOFs of the dense forcing.
+    forcing : complex (m_in, S, nb), optional
+        Wavelet-domain force at ``forcing_dofs``.
+    point : tuple (dofs, N, N_x, N_xx), each (n_w, nb, 4), optional
+        Rail interpolation at the wheel positions ``x_w(b)`` (dof -1: none; a wheel without
+        any DOF is off the rail). Needed by ``point_forces``, ``m_w > 0`` and ``kinematics``.
+    point_forces : complex (n_w, S, nb), optional
+        Wheel forces ``Q`` applied as ``N^T Q`` (Eq. 32), i.e. everything but the implicit
+        ``-m_w z''`` (in the time-domain analogue: ``W - m_w z_ir'' +`` suspension force).
+    probes : dict name -> (dofs (k,), weights (k,)), optional
+        Signals ``weights @ U[dofs]``; ``out["probes"][name]`` complex (3, S, nb): disp, vel,
+        acc.
+    kinematics : bool
+        Also return ``out["kin"]`` complex (3, n_w, S, nb): the rail under each wheel, ``N U``,
+        ``N U' + V N_x U``, ``N U'' + 2 V N_x U' + V^2 N_xx U`` (zero off the rail).
+    icwt_weights : complex (S,), optional, with icwt_dofs : int (k,)
+        Streamed real sums ``Re(sum_s w_s U[d, s])`` for u, v, a at the DOFs ``d``:
+        ``out["icwt"]`` float (3, k, nb), without storing ``U``.
+    start : int (S,), optional
+        First step of each column (``0 <= start <= nb``); the column is zero before.
+    m_w : float
+        Moving added mass (kg), >= 0; 0 gives the LTI system driven by ``N^T Q``.
+    V : float
+        Speed of the wheels along the rail (m/s), for the convective terms.
+    workers : int, optional
+        Threads (column blocks); default ``min(os.cpu_count(), S)``.
+
+    Returns
+    -------
+    dict with ``"probes"`` (dict of complex (3, S, nb)), ``"kin"`` (complex (3, n_w, S, nb)
+    or None), ``"icwt"`` (float (3, k, nb) or None), ``"icwt_dofs"``, ``"start"`` (S,),
+    ``"S"``, ``"nb"``.
+
+    Raises
+    ------
+    ValueError
+        Bad shapes or values (before any computation).
+    InstabilityError
+        The state became non-finite or exploded (``|U| > 1e20``); ``diagnostics["step"]`` is
+        the first such step.
+    """
+    from ttb.wdomain import _mm_kernel as kern
+
+    # ------------------------------------------------------------ validation
+    for name, val in (("dt", dt), ("beta", beta), ("gamma", gamma), ("m_w", m_w), ("V", V)):
+        if not isinstance(val, (int, float, np.integer, np.floating)) or not math.isfinite(val):
+            raise ValueError(f"{name} must be a finite real number, got {val!r}")
+    dt, beta, gamma, m_w, V = float(dt), float(beta), float(gamma), float(m_w), float(V)
+    if dt <= 0:
+        raise ValueError(f"dt must be > 0, got {dt!r}")
+    if beta < 0 or gamma < 0:
+        raise ValueError(f"beta and gamma must be >= 0, got beta={beta!r}, gamma={gamma!r}")
+    if m_w < 0:
+        raise ValueError(f"m_w must be >= 0, got {m_w!r}")
+    Kc = _csr(K, "K", None)
+    n = Kc.shape[0]
+    Mc = _csr(M, "M", n)
+    Cc = _csr(C, "C", n)
+    if (forcing is None) != (forcing_dofs is None):
+        raise ValueError("forcing and forcing_dofs must be given together")
+    if (point_forces is not None or m_w > 0 or kinematics) and point is None:
+        raise ValueError("point (dofs, N, N_x, N_xx) is required with point_forces, m_w > 0 "
+                         "or kinematics=True")
+    if (icwt_weights is None) != (icwt_dofs is None):
+        raise ValueError("icwt_weights and icwt_dofs must be given together")
+    if forcing is None and point_forces is None:
+        raise ValueError("give forcing (with forcing_dofs) and/or point_forces: they set the "
+                         "number of columns S and of steps nb")
+    S = nb = None
+    if forcing is not None:
+        fd = _int_array(forcing_dofs, "forcing_dofs", 1)
+        if fd.size and (fd.min() < 0 or fd.max() >= n):
+            raise ValueError(f"forcing_dofs must lie in [0, {n}), got range "
+                             f"[{fd.min()}, {fd.max()}]")
+        F = _complex3(forcing, "forcing", (fd.size, None, None))
+        S, nb = F.shape[1], F.shape[2]
+    else:
+        fd = np.zeros(0, dtype=np.int64)
+    if point is not None:
+        if not isinstance(point, (tuple, list)) or len(point) != 4:
+            raise ValueError("point must be a tuple (dofs, N, N_x, N_xx)")
+        pdof = _int_array(point[0], "point[0] (dofs)", 3)
+        if pdof.shape[2] != 4 or (nb is not None and pdof.shape[1] != nb):
+            raise ValueError(f"point arrays must have shape (n_w, nb{'' if nb is None else '=' + str(nb)}, 4), "
+                             f"got {pdof.shape}")
+        if pdof.size and (pdof.min() < -1 or pdof.max() >= n):
+            raise ValueError(f"point dofs must lie in [-1, {n}), got range "
+                             f"[{pdof.min()}, {pdof.max()}]")
+        pw_ = []
+        for i, nm in ((1, "N"), (2, "N_x"), (3, "N_xx")):
+            a = np.ascontiguousarray(point[i], dtype=float)
+            if a.shape != pdof.shape:
+                raise ValueError(f"point[{i}] ({nm}) must have shape {pdof.shape}, got {a.shape}")
+            if not np.all(np.isfinite(a)):
+                raise ValueError(f"point[{i}] ({nm}) must be finite")
+            pw_.append(a)
+        n_w = pdof.shape[0]
+        nb = pdof.shape[1] if nb is None else nb
+    else:
+        n_w = 0
+    if point_forces is not None:
+        Q = _complex3(point_forces, "point_forces", (n_w, S, nb))
+        S = Q.shape[1] if S is None else S
+    if S == 0 or nb == 0:
+        raise ValueError(f"need at least one column and one step, got S={S}, nb={nb}")
+    if start is None:
+        st = np.zeros(S, dtype=np.int64)
+    else:
+        st = _int_array(start, "start", 1)
+        if st.shape != (S,) or st.min() < 0 or st.max() > nb:
+            raise ValueError(f"start must have shape ({S},) with values in [0, {nb}], got "
+                             f"shape {st.shape}" + (f", range [{st.min()}, {st.max()}]"
+                                                     if st.size else ""))
+    probes = {} if probes is None else dict(probes)
+    pnames = list(probes)
+    kmax = max([1] + [np.size(d) for d, _ in probes.values()])
+    pdofs = np.zeros((len(pnames), kmax), dtype=np.int64)
+    pwts = np.zeros((len(pnames), kmax))
+    pk = np.zeros(len(pnames), dtype=np.int64)
+    for i, nm in enumerate(pnames):
+        try:
+            d, w = probes[nm]
+        except (TypeError, ValueError):
+            raise ValueError(f"probes[{nm!r}] must be a pair (dofs, weights)") from None
+        d = _int_array(d, f"probes[{nm!r}] dofs", 1)
+        w = np.asarray(w, dtype=float)
+        if w.shape != d.shape or not np.all(np.isfinite(w)):
+            raise ValueError(f"probes[{nm!r}] weights must be finite with shape {d.shape}, "
+                             f"got {w.shape}")
+        if d.size and (d.min() < 0 or d.max() >= n):
+            raise ValueError(f"probes[{nm!r}] dofs must lie in [0, {n}), got range "
+                             f"[{d.min()}, {d.max()}]")
+        pdofs[i, :d.size], pwts[i, :d.size], pk[i] = d, w, d.size
+    if icwt_dofs is not None:
+        idofs = _int_array(icwt_dofs, "icwt_dofs", 1)
+        if idofs.size and (idofs.min() < 0 or idofs.max() >= n):
+            raise ValueError(f"icwt_dofs must lie in [0, {n}), got range "
+                             f"[{idofs.min()}, {idofs.max()}]")
+        iwc = np.asarray(icwt_weights)
+        if iwc.shape != (S,) or not np.all(np.isfinite(iwc)):
+            raise ValueError(f"icwt_weights must be finite with shape ({S},), got {iwc.shape}")
+        iw = np.ascontiguousarray(np.stack([iwc.real, iwc.imag], axis=1), dtype=float)
+    else:
+        idofs = np.zeros(0, dtype=np.int64)
+        iw = np.zeros((S, 2))
+    if workers is None:
+        workers = os.cpu_count() or 1
+    if int(workers) < 1:
+        raise ValueError(f"workers must be >= 1, got {workers!r}")
+    workers = min(int(workers), S)
+
+    # ------------------------------------------------------------ constant base
+    S0 = sp.csr_matrix(Mc + (gamma * dt) * Cc + (beta * dt**2) * Kc)
+    if abs(S0 - S0.T).max() > 1e-12 * max(abs(S0).max(), 1e-300):
+        raise ValueError("M + gamma dt C + beta dt^2 K must be symmetric")
+    try:
+        cb = cholesky_banded(to_banded(S0), lower=False)
+    except np.linalg.LinAlgError:
+        raise ValueError("M + gamma dt C + beta dt^2 K must be positive definite") from None
+    bw = cb.shape[0] - 1
+    ut = np.ascontiguousarray(cb.T)  # ut[j, b + i - j] = U[i, j]
+    ut[np.arange(n)[:, None] + np.arange(bw + 1)[None, :] < bw] = 0.0
+    rdiag = 1.0 / cb[-1]
+    pat = sp.csr_matrix((abs(Cc) + abs(Kc)) != 0)  # union pattern of C and K
+    pat.sort_indices()
+    rows = np.repeat(np.arange(n), np.diff(pat.indptr))
+    cv = np.asarray(Cc[rows, pat.indices]).ravel() if pat.nnz else np.zeros(0)
+    kv = np.asarray(Kc[rows, pat.indices]).ravel() if pat.nnz else np.zeros(0)
+    rp = pat.indptr.astype(np.int64)
+    ci = pat.indices.astype(np.int64)
+
+    # ------------------------------------------------------------ contact data
+    implicit = m_w > 0
+    if point is not None:
+        used = np.unique(pdof[pdof >= 0])
+        cidx = np.zeros(n, dtype=np.int64)
+        cidx[used] = np.arange(used.size)
+        if implicit and used.size:
+            E = np.zeros((n, used.size))
+            E[used, np.arange(used.size)] = 1.0
+            Gc = np.ascontiguousarray(cho_solve_banded((cb, False), E))
+        else:
+            Gc = np.zeros((n, 1))
+        mk, wid, D, Nn, Nx, Nxx, R, Av, Au, capinv, nu, uc, umap = kern.prepare_contact(
+            pdof, pw_[0], pw_[1], pw_[2], Gc, cidx, dt, beta, gamma, V, m_w)
+        has_point = point_forces is not None or implicit or kinematics
+    else:
+        z3i = np.zeros((1, 1, 4), dtype=np.int64)
+        z3 = np.zeros((1, 1, 4))
+        mk, wid, D, Nn, Nx, Nxx, R, Av, Au = (np.zeros(1, np.int64), np.zeros((1, 1), np.int64),
+                                              z3i, z3, z3, z3, z3, z3, z3)
+        capinv, nu, uc, umap = (np.zeros((1, 1, 1)), np.zeros(1, np.int64),
+                                np.zeros((1, 4), np.int64), z3i)
+        Gc = np.zeros((n, 1))
+        has_point = False
+    has_q = point_forces is not None
+    Qv = Q.view(np.float64) if has_q else np.zeros((1, 1, 2))
+    fv = F.view(np.float64) if forcing is not None else np.zeros((0, 1, 2))
+
+    # ------------------------------------------------------------ outputs
+    out_p = np.zeros((len(pnames), 3, S, nb), dtype=np.complex128)
+    kin = np.zeros((3, n_w, S, nb), dtype=np.complex128) if kinematics else \
+        np.zeros((3, 1, 1, 1), dtype=np.complex128)
+    out_pv = out_p.view(np.float64)
+    kinv = kin.view(np.float64)
+
+    # ------------------------------------------------------------ column blocks
+    work = nb - st
+    order = np.argsort(-work, kind="stable")
+    load = np.zeros(workers)
+    blocks: list[list[int]] = [[] for _ in range(workers)]
+    for s in order:  # longest-processing-time-first assignment
+        b = int(np.argmin(load))
+        blocks[b].append(int(s))
+        load[b] += work[s]
+    blocks = [b for b in blocks if b]
+    ipart = [np.zeros((3, idofs.size, nb)) for _ in blocks]
+    crossover = 2 * bw
+
+    def run(ib: int) -> int:
+        cols = np.array(sorted(blocks[ib], key=lambda s: (st[s], s)), dtype=np.int64)
+        return kern.run_block(cols, np.ascontiguousarray(st[cols]), nb, dt, beta, gamma, V,
+                              implicit, crossover, rp, ci, cv, kv, ut, rdiag,
+                              fd, fv, forcing is not None, Qv, has_q, has_point,
+                              mk, wid, D, Nn, Nx, Nxx, R, Av, Au, capinv, nu, uc, umap, Gc,
+                              pdofs, pwts, pk, out_pv, bool(kinematics), kinv,
+                              iw, idofs, ipart[ib])
+
+    if len(blocks) == 1:
+        bad = [run(0)]
+    else:
+        with ThreadPoolExecutor(max_workers=len(blocks)) as ex:
+            bad = list(ex.map(run, range(len(blocks))))
+    bad = [b for b in bad if b >= 0]
+    if bad:
+        k = min(bad)
+        raise InstabilityError(
+            f"integration along b blew up at step {k} of {nb} (non-finite or |U| > 1e20; "
+            f"beta={beta}, gamma={gamma}, dt={dt}, m_w={m_w}, V={V})",
+            step=int(k), beta=beta, gamma=gamma, dt=dt, m_w=m_w, V=V)
+    icwt = None
+    if icwt_dofs is not None:
+        icwt = ipart[0]
+        for p in ipart[1:]:
+            icwt += p
+    return {"probes": {nm: out_p[i] for i, nm in enumerate(pnames)},
+            "kin": kin if kinematics else None, "icwt": icwt, "icwt_dofs": idofs,
+            "start": st, "S": int(S), "nb": int(nb)}
