@@ -234,3 +234,18 @@ from ttb.studies import as_published_parameters, recommended_parameters  # noqa:
 
 __all__ += ["studies", "fig4_flowchart", "as_published_parameters", "recommended_parameters"]
 # --- end studies ---
+
+# --- figures ---
+from ttb import figures  # noqa: E402
+from ttb.figures import (  # noqa: E402
+    band_energy_over_time,
+    excitation_response_pair,
+    fig10_feedback,
+    loading_orders,
+    make_figure,
+    order_amplitudes,
+)
+
+__all__ += ["figures", "band_energy_over_time", "excitation_response_pair", "fig10_feedback",
+            "loading_orders", "make_figure", "order_amplitudes"]
+# --- end figures ---

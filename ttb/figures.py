@@ -585,16 +585,23 @@ def section33_claims(measures: dict[str, Any]) -> list[dict[str, Any]]:
     s9 = [v for v in FIGURE_SPEEDS_KMH[9] if v in have]
     if s9:
         st = [_get(m, v)["stagger"] for v in s9]
-        stag = all(s["passage_ratio"] < min(s["entry_ratio"], s["free_ratio"]) for s in st)
-        add("9", "peak staggering: transient band (f1) strong on entry and after exit, "
-            "weaker than the steady band during the passage",
-            "transient / steady energy rate, entry / passage / free, "
-            + ", ".join(f"{v:g}" for v in s9),
-            "; ".join(f"{s['entry_ratio']:.2f}/{s['passage_ratio']:.2f}/{s['free_ratio']:.2f}"
-                      for s in st), stag)
+        sp = ", ".join(f"{v:g}" for v in s9)
+        ok = all(s["passage_steady"] > max(s["entry_steady"], s["free_steady"]) for s in st)
+        add("9", "the steady band (V / l_v) rises during the passage",
+            f"steady-band energy rate entry / passage / free, {sp}",
+            "; ".join(f"{s['entry_steady']:.2e}/{s['passage_steady']:.2e}/"
+                      f"{s['free_steady']:.2e}" for s in st), ok)
+        ok = all(s["passage_transient"] < min(s["entry_transient"], s["free_transient"])
+                 for s in st)
+        add("9", "the transient band (f1) is attenuated during the passage and "
+            "re-intensified after the exit",
+            f"transient-band energy rate entry / passage / free, {sp}",
+            "; ".join(f"{s['entry_transient']:.2e}/{s['passage_transient']:.2e}/"
+                      f"{s['free_transient']:.2e}" for s in st), ok)
         dom = all(s["passage_ratio"] < 1 for s in st)
         add("9", "... the steady band exceeds the transient band during the passage",
-            "max over speeds of the passage ratio", max(s["passage_ratio"] for s in st), dom)
+            f"transient / steady rate during the passage, {sp}",
+            " / ".join(f"{s['passage_ratio']:.2f}" for s in st), dom)
         pk = [_get(m, v)["resp_peak"] for v in s9]
         add("9", "response values slightly higher at higher speed",
             "peak |W| in the bridge band, " + " / ".join(f"{v:g}" for v in s9),
@@ -607,6 +614,9 @@ def section33_claims(measures: dict[str, Any]) -> list[dict[str, Any]]:
             f"{b['sleeper_mid_acc']['share'] / b['rail_mid_acc']['share']:.2f}",
             a["sleeper_mid_acc"]["share"] > a["rail_mid_acc"]["share"]
             and b["sleeper_mid_acc"]["share"] > b["rail_mid_acc"]["share"])
+        r_abs = b["sleeper_mid_acc"]["band_energy"] / b["rail_mid_acc"]["band_energy"]
+        add("10", "... also in absolute terms (the sleeper is closer to the bridge)",
+            "f1-band energy sleeper / rail at 585 km/h", r_abs, r_abs > 1)
         g = {s: b[s]["band_energy"] / a[s]["band_energy"] for s in FIG10_SIGNALS}
         add("10", "feedback intensified at the resonant speed (rail, sleeper)",
             "f1-band energy 585 / 350 km/h, rail / sleeper",
