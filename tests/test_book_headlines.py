@@ -71,3 +71,28 @@ def test_04_irregularity_variance_equals_psd_integral():
     midpoint = abs(check.series_variance - check.psd_integral)
     assert abs(check.mean_square - check.psd_integral) <= 5 * check.sigma + midpoint
     assert midpoint / check.psd_integral < 2e-3
+
+
+def test_09_scalograms_excitation_orders_depend_on_the_rail_mesh():
+    """Chapter 09: the mid-span excitation F_r carries the loading orders n V / l_v with the
+    closed-form amplitudes (2 W / l_v) G_n |N^(n / l_v)|. With the paper's 3.2 m rail elements
+    the shape function filters the higher orders (about three orders, first > third > second,
+    as Section 3.3.1 says); with the converged 0.64 m mesh the seventh order is as strong as
+    the first (G_7 = G_1): "three orders" is a property of the coarse mesh."""
+    from ttb import figures as tf
+    from ttb import studies as st
+
+    v = 195.0
+    out = {}
+    for name, p in (("pub", st.as_published_parameters()), ("rec", st.recommended_parameters())):
+        r = ttb.simulate(p, v)
+        W = tf.signal_cwt(r, "excitation_midspan")
+        out[name] = (tf.order_amplitudes(W, v, p, range(1, 8)),
+                     tf.static_order_amplitudes(p, range(1, 8)))
+    A, ref = out["pub"]
+    assert A[0] > A[2] > A[1] > A[3] and A[6] < 0.1 * A[0]
+    np.testing.assert_allclose(A[1:4], ref[1:4], rtol=0.1)
+    A, ref = out["rec"]
+    assert A[6] > 0.8 * A[0] and A[2] > A[1]
+    np.testing.assert_allclose(A[[1, 2, 6]], ref[[1, 2, 6]], rtol=0.1)
+    assert out["pub"][0][0] / A[0] == pytest.approx(3.2 / 0.64, rel=0.15)
