@@ -249,3 +249,11 @@ from ttb.figures import (  # noqa: E402
 __all__ += ["figures", "band_energy_over_time", "excitation_response_pair", "fig10_feedback",
             "loading_orders", "make_figure", "order_amplitudes"]
 # --- end figures ---
+
+# --- sweep / resonance ---
+from ttb.resonance import Band, cancellation_speeds, classify_bands, resonance_speeds  # noqa: E402
+from ttb.sweep import Sweep, sweep  # noqa: E402
+
+__all__ += ["Band", "Sweep", "cancellation_speeds", "classify_bands", "resonance_speeds",
+            "sweep"]
+# --- end sweep / resonance ---
