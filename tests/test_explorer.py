@@ -205,8 +205,6 @@ def test_plot_state_draws_history_and_scalogram(cache):
 
 
 def test_live_explorer_follows_its_controls(cache):
-    import matplotlib.pyplot as plt
-
     box = ex.live_explorer(cache, initial_kmh=350.0, variant=PUB)
     speed, variant = box.controls
     assert "350 km/h" in box.children[1].value and "cached" in box.children[1].value
@@ -215,6 +213,10 @@ def test_live_explorer_follows_its_controls(cache):
     assert box.update().speed_kmh == 585.0
     assert f"peak {cache.get(585.0, PUB).peak_acc:.3f}" in box.figure.axes[0].get_title()
     assert variant.options == tuple(ex.VARIANTS)
-    plt.close(box.figure)
+    s = box.show(195.0, PUB)  # both controls, one redraw
+    assert s is cache.get(195.0, PUB) and speed.value == 195.0 and variant.value == PUB
+    assert "195 km/h" in box.children[1].value
+    with pytest.raises(ValueError, match="speed_kmh=10.0 must lie in"):
+        box.show(10.0, PUB)
     with pytest.raises(ValueError, match="cache must be an ExplorerCache"):
         ex.live_explorer({})

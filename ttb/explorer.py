@@ -621,11 +621,13 @@ def live_explorer(cache: ExplorerCache, initial_kmh: float = 350.0,
     """The ipywidgets explorer: a speed slider, variant buttons, the figure of the state.
 
     States come from ``cache`` (computed on demand and kept when missing). Returns the
-    ``ipywidgets.VBox``; its ``.update()`` attribute redraws for the current controls (the
-    widgets call it on every change) and returns the state shown.
+    ``ipywidgets.VBox`` with attributes ``update()`` (redraw for the current controls; the
+    widgets call it on every change; returns the state shown), ``show(speed_kmh, variant)``
+    (set both controls and redraw once), ``controls`` (the slider and the buttons) and
+    ``figure`` (a matplotlib Figure outside pyplot, so that no inline backend shows it twice).
     """
     import ipywidgets as widgets
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
     if not isinstance(cache, ExplorerCache):
         raise ValueError(f"cache must be an ExplorerCache (got {type(cache).__name__})")
@@ -638,10 +640,12 @@ def live_explorer(cache: ExplorerCache, initial_kmh: float = 350.0,
     var = widgets.ToggleButtons(options=list(VARIANTS), value=variant, description="setting")
     out = widgets.Output()
     status = widgets.HTML()
-    with plt.ioff():
-        fig = plt.figure(figsize=(7.5, 5.2), layout="constrained")
+    fig = Figure(figsize=(7.5, 5.2), layout="constrained")
+    quiet = [False]
 
-    def update(change=None) -> ExplorerState:
+    def update(change=None) -> ExplorerState | None:
+        if quiet[0]:
+            return None
         fresh = (speed.value, var.value) not in cache
         s = cache.get(speed.value, var.value)
         plot_state(s, fig)
@@ -655,10 +659,21 @@ def live_explorer(cache: ExplorerCache, initial_kmh: float = 350.0,
                         f"{s.peak_frequency:.2f} Hz")
         return s
 
+    def show(speed_kmh: float, variant_name: str) -> ExplorerState:
+        _check_speed(speed_kmh)
+        _check_variant(variant_name)
+        quiet[0] = True
+        try:
+            speed.value, var.value = float(speed_kmh), variant_name
+        finally:
+            quiet[0] = False
+        return update()
+
     speed.observe(update, names="value")
     var.observe(update, names="value")
     box = widgets.VBox([widgets.HBox([speed, var]), status, out])
     box.update = update  # type: ignore[attr-defined]
+    box.show = show  # type: ignore[attr-defined]
     box.controls = (speed, var)  # type: ignore[attr-defined]
     box.figure = fig  # type: ignore[attr-defined]
     update()
