@@ -250,7 +250,8 @@ def classify_bands(
     2. **Peaks**: local maxima of the smoothed ``y`` whose prominence
        (:func:`scipy.signal.find_peaks`) is at least ``ln(min_prominence)`` -- the energy
        falls by a factor ``min_prominence`` (default 2) on both sides before rising to a
-       higher peak.
+       higher peak (or reaching an end of the range). A maximum at either end of the range
+       is not a peak: the curve may go on rising beyond it.
     3. **Resonant band** of a peak: the contiguous speeds around it with
        ``E >= resonant_fraction * E_peak`` (default 0.5, the half-power width).
     4. **Transitional band**: outward from each edge of the resonant band, the contiguous
@@ -300,8 +301,7 @@ def classify_bands(
     y = _smooth_log(x, np.log(e), float(smooth))
     g = np.gradient(y, x)
     n = s.size
-    peaks, _ = find_peaks(np.r_[-np.inf, y, -np.inf], prominence=math.log(min_prominence))
-    peaks = peaks - 1
+    peaks, _ = find_peaks(y, prominence=math.log(min_prominence))
     kind = np.full(n, 2)  # 0 resonant, 1 transitional, 2 non-resonant
     owner = np.full(n, -1)
     cut = math.log(resonant_fraction)
