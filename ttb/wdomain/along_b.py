@@ -1,0 +1,326 @@
+"""Newmark integration along the translation b, all scales at once (Eqs. 7, 9, 16, 30 of [1]).
+
+For a linear time-invariant system ``M u'' + C u' + K u = F(t)`` the CWT is linear (Eq. 7) and
+turns ``d/dt`` into ``d/db`` (Eq. 9), so each scale's coefficients ``U_a(b) = W[u](a, b)``
+satisfy ``M U_a'' + C U_a' + K U_a = W[F](a, b)`` (Eq. 16 for the train, Eq. 30 for the track-
+bridge). Discretely the CWT is a convolution and the Newmark recursion a causal LTI filter: the
+two commute, so **Newmark along b of W[F] equals W of the Newmark response** to round-off,
+provided the integration starts (from rest) where ``W[F]`` is negligible -- the lead-in of
+:mod:`ttb.wdomain.padding`.
+
+The scales are the columns of one complex right-hand side; one banded Cholesky factor of
+``S0 = M + gamma dt C + beta dt^2 K`` serves all of them, and the columns are integrated in
+parallel by a compiled loop that keeps only the requested outputs (probes, the rail under the
+wheels, a streamed inverse transform), never the (DOF x scale x b) state.
+
+The filter bank used here is the CWT's (L1 normalisation, Eq. 2 with MATLAB's gain) **plus one
+residual channel** ``R(w) = 1 - H(w)``, where ``H`` is the transfer function of the discrete
+inverse transform (:func:`ttb.icwt`). The residual is a real signal (the content below the lowest
+and above the highest scale, and the scale-sum ripple); it is integrated along b like a scale.
+ICWT of the scales plus the residual column is then the identity: reconstruction is exact.
+
+References
+----------
+.. [1] Wu, Z.; Zhang, N.; Yao, J.; Poliakov, V. Appl. Sci. 2022, 12, 5929.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.fft as sfft
+import scipy.sparse as sp
+from numpy.typing import NDArray
+from scipy.linalg import cholesky_banded
+
+from ttb.errors import InstabilityError
+from ttb.wavelets import Bump, Wavelet, filter_bank
+
+__all__ = ["Bank", "make_bank", "transform", "integrate", "to_banded_upper"]
+
+
+@dataclass(frozen=True, eq=False)
+class Bank:
+    """Scales of the wavelet-domain solution and their inverse-transform weights.
+
+    Attributes
+    ----------
+    wavelet : Wavelet
+    scales, freqs : (S,) ascending scales (s) / descending centre frequencies (Hz)
+    voices_per_octave : int
+    fs : float
+        Sampling frequency 1/dt.
+    residual : bool
+        Whether a residual column (index S) completes the bank.
+    weights : (S [+1],) complex
+        ``x(b) = Re sum_s weights[s] W_s(b)`` (L1 columns: ``2 ln2 / (nv C_delta)``; residual 1).
+    """
+
+    wavelet: Wavelet
+    scales: NDArray
+    freqs: NDArray
+    voices_per_octave: int
+    fs: float
+    residual: bool
+    weights: NDArray
+
+    @property
+    def n_scales(self) -> int:
+        return int(self.scales.size)
+
+    @property
+    def n_columns(self) -> int:
+        return self.n_scales + int(self.residual)
+
+    @property
+    def dlog_scale(self) -> float:
+        return math.log(2.0) / self.voices_per_octave
+
+
+def make_bank(fs: float, freq_range: tuple[float, float] = (1.0, 100.0),
+              n_scales: int | None = None,
+              voices_per_octave: int | None = None, wavelet: Wavelet | None = None,
+              residual: bool = True) -> Bank:
+    """Log-spaced scales between ``freq_range`` (MATLAB grid, see :func:`ttb.wavelets.scale_grid`).
+
+    Give ``n_scales`` (the voices per octave follow) or ``voices_per_octave``.
+    """
+    from ttb.wavelets import scale_grid
+
+    wavelet = Bump() if wavelet is None else wavelet
+    f_lo, f_hi = (float(v) for v in freq_range)
+    if not (0 < f_lo < f_hi <= fs / 2):
+        raise ValueError(f"freq_range={freq_range!r} must satisfy 0 < f_lo < f_hi <= fs/2 = "
+                         f"{fs / 2:g} Hz")
+    if voices_per_octave is None:
+        if n_scales is None:
+            voices_per_octave = 10
+        else:
+            if not (isinstance(n_scales, int) and 2 <= n_scales <= 1000):
+                raise ValueError(f"n_scales={n_scales!r} must be an integer in [2, 1000]")
+            voices_per_octave = max(1, int(round((n_scales - 1) / math.log2(f_hi / f_lo))))
+    if not (isinstance(voices_per_octave, int) and 1 <= voices_per_octave <= 64):
+        raise ValueError(f"voices_per_octave={voices_per_octave!r} must be an integer in [1, 64]")
+    scales, freqs = scale_grid(f_lo, f_hi, wavelet, voices_per_octave)
+    if n_scales is not None:
+        scales, freqs = scales[:n_scales], freqs[:n_scales]
+    w = np.full(scales.size, 2.0 * math.log(2.0) / voices_per_octave / wavelet.C_delta,
+                dtype=np.complex128)
+    if residual:
+        w = np.concatenate([w, [1.0 + 0j]])
+    return Bank(wavelet, scales, freqs, int(voices_per_octave), float(fs), bool(residual), w)
+
+
+def _residual_filter(bank: Bank, n_fft: int) -> NDArray:
+    """``R(w) = 1 - H(w)`` on the one-sided grid, ``H = (ln2/nv / C_delta) sum_s Psi(a_s w)``."""
+    half = filter_bank(n_fft, bank.fs, bank.wavelet, scales=bank.scales, norm="l1",
+                       onesided=True)
+    H = (bank.dlog_scale / bank.wavelet.C_delta) * half.sum(axis=0)
+    return 1.0 - H
+
+
+def transform(x: NDArray, bank: Bank, n_lead: int, n_tail: int, columns=None) -> NDArray:
+    """Wavelet-domain columns of real signals on the b-grid (lead-in, record).
+
+    ``x`` (..., nt) is zero before the record and after it; the result ``(..., C, n_lead + nt)``
+    holds the L1 CWT at the chosen columns (indices into the bank; the residual column, if
+    any, has index ``bank.n_scales``) for ``b`` from ``-n_lead dt`` to the record's end. The
+    transform is a linear convolution: the FFT length covers lead-in, record and ``n_tail``
+    zeros (>= the longest wavelet's half-support), so nothing wraps around.
+    """
+    x = np.asarray(x, dtype=float)
+    nt = x.shape[-1]
+    nb = n_lead + nt
+    n_fft = sfft.next_fast_len(nb + n_tail, real=True)
+    cols = np.arange(bank.n_columns) if columns is None else np.asarray(columns, dtype=int)
+    X = sfft.rfft(x, n=n_fft, axis=-1)  # x at index 0.. ; shift to n_lead below
+    # place the record at n_lead: multiply by exp(-i w n_lead)
+    k = np.arange(n_fft // 2 + 1)
+    X = X * np.exp(-2j * np.pi * k * n_lead / n_fft)
+    half = filter_bank(n_fft, bank.fs, bank.wavelet, scales=bank.scales, norm="l1",
+                       onesided=True)
+    out = np.empty(x.shape[:-1] + (cols.size, nb), dtype=np.complex128)
+    for ci, c in enumerate(cols.tolist()):  # columns are few per call (blocks)
+        if c < bank.n_scales:
+            spec = np.zeros(x.shape[:-1] + (n_fft,), dtype=np.complex128)
+            spec[..., : n_fft // 2 + 1] = X * half[c]
+            out[..., ci, :] = sfft.ifft(spec, axis=-1)[..., :nb]
+        else:
+            R = _residual_filter(bank, n_fft)
+            out[..., ci, :] = sfft.irfft(X * R, n=n_fft, axis=-1)[..., :nb]
+    return out
+
+
+def to_banded_upper(A) -> NDArray:
+    """Upper banded storage (scipy ``cholesky_banded`` layout) of a symmetric sparse matrix."""
+    A = sp.coo_matrix(A)
+    up = A.col >= A.row
+    bw = int((A.col - A.row)[up].max()) if up.any() else 0
+    ab = np.zeros((bw + 1, A.shape[0]))
+    ab[bw + A.row[up] - A.col[up], A.col[up]] = A.data[up]
+    return ab
+
+
+def _factor(M, C, K, dt, beta, gamma):
+    S0 = sp.csr_matrix(M + gamma * dt * C + beta * dt * dt * K)
+    cb = cholesky_banded(to_banded_upper(S0), lower=False)  # S0 = U^T U
+    bw = cb.shape[0] - 1
+    n = S0.shape[0]
+    # transposed layout of ttb.coupling._kernel: ut[j, bw + i - j] = U[i, j], i = j - bw .. j-1
+    ut = np.zeros((n, bw + 1))
+    for d in range(1, bw + 1):  # once per band (set-up)
+        # U[j - d, j] = cb[bw - d, j]
+        ut[d:, bw - d] = cb[bw - d, d:]
+    ut[:, bw] = cb[bw]
+    rdiag = 1.0 / cb[bw]
+    return ut, rdiag, bw
+
+
+def _csr_rows(probes: dict | None, n: int):
+    names = list(probes) if probes else []
+    ptr = [0]
+    idx: list[int] = []
+    w: list[float] = []
+    for name in names:
+        dofs, weights = probes[name]
+        for d, wt in zip(np.atleast_1d(dofs), np.atleast_1d(weights), strict=True):
+            if d >= 0:
+                if d >= n:
+                    raise ValueError(f"probe {name!r}: DOF {d} outside [0, {n})")
+                idx.append(int(d))
+                w.append(float(wt))
+        ptr.append(len(idx))
+    return names, np.array(ptr, np.int64), np.array(idx, np.int64), np.array(w, float)
+
+
+def integrate(M, C, K, dt: float, beta: float = 0.25, gamma: float = 0.5, *,
+              forcing_dofs=None, forcing=None, point=None, point_forces=None, probes=None,
+              kinematics: bool = False, icwt_weights=None, icwt_dofs=None, start=None,
+              record_from: int = 0, V: float = 0.0, n_columns: int | None = None,
+              columns_per_group: int = 8) -> dict:
+    """Newmark along b of ``M U'' + C U' + K U = W[F]`` for S complex columns, from rest.
+
+    Parameters
+    ----------
+    M, C, K : sparse (n, n), symmetric, ``S0`` positive definite.
+    dt, beta, gamma : step and Newmark parameters.
+    forcing_dofs : (m,) int; forcing : (m, S, nb) complex
+        Transformed force at those DOFs.
+    point : (dofs, N, N_x, N_xx), each (n_w, nb, 4); point_forces : (n_w, S, nb) complex
+        Forces ``N^T Q`` at moving points (paper's Eq. 32); ``point`` also serves
+        ``kinematics``.
+    probes : dict name -> (dofs, weights)
+        Outputs ``out["probes"][name]`` (3, S, nb - record_from): disp, vel, acc.
+    kinematics : bool
+        ``out["kin"]`` (3, n_w, S, nb - record_from): ``N U``, ``N U' + V N_x U``,
+        ``N U'' + 2 V N_x U' + V^2 N_xx U`` at the points (Eq. 10 applied to ``z = N u``).
+    icwt_weights : (S,) complex; icwt_dofs : (k,) int
+        ``out["icwt"]`` (3, k, nb): ``Re sum_s w_s U_s`` (the inverse transform, streamed).
+    start : (S,) int
+        First step of each column (zero before).
+    record_from : int
+        First step recorded in ``probes`` / ``kin``.
+    columns_per_group : int
+        Columns integrated together by one thread (their real and imaginary parts are the
+        lanes of one multi-right-hand-side sweep).
+
+    Returns
+    -------
+    dict with "probes", "kin", "icwt", "names".
+    """
+    M, C, K = (sp.csr_matrix(A) for A in (M, C, K))
+    n = M.shape[0]
+    if not (dt > 0 and math.isfinite(dt)):
+        raise ValueError(f"dt={dt!r} must be a positive number (s)")
+    if forcing is not None:
+        forcing = np.asarray(forcing, dtype=np.complex128)
+        f_dofs = np.asarray(forcing_dofs, dtype=np.int64)
+        if forcing.ndim != 3 or forcing.shape[0] != f_dofs.size:
+            raise ValueError(f"forcing must have shape (len(forcing_dofs), S, nb); got "
+                             f"{forcing.shape} for {f_dofs.size} DOFs")
+        if f_dofs.size and (f_dofs.min() < 0 or f_dofs.max() >= n):
+            raise ValueError(f"forcing_dofs must lie in [0, {n})")
+        S, nb = forcing.shape[1:]
+    else:
+        f_dofs = np.zeros(0, np.int64)
+        S = nb = None
+    if point_forces is not None:
+        point_forces = np.asarray(point_forces, dtype=np.complex128)
+        if point is None:
+            raise ValueError("point_forces need point=(dofs, N, N_x, N_xx)")
+        S2, nb2 = point_forces.shape[1:]
+        if S is not None and (S2, nb2) != (S, nb):
+            raise ValueError(f"point_forces shape {point_forces.shape} does not match forcing "
+                             f"(S, nb) = {(S, nb)}")
+        S, nb = S2, nb2
+    if S is None:
+        if n_columns is None or point is None:
+            raise ValueError("give forcing and/or point_forces (or n_columns with point)")
+        S, nb = int(n_columns), point[0].shape[1]
+    if forcing is None:
+        forcing = np.zeros((0, S, nb), np.complex128)
+    if point is not None:
+        p_dofs, p_N, p_Nx, p_Nxx = (np.ascontiguousarray(a) for a in point)
+        p_dofs = p_dofs.astype(np.int64)
+        if p_dofs.shape[1] != nb:
+            raise ValueError(f"point arrays must have nb = {nb} steps; got {p_dofs.shape}")
+    else:
+        p_dofs = np.zeros((0, nb, 4), np.int64)
+        p_N = p_Nx = p_Nxx = np.zeros((0, nb, 4))
+    if point_forces is None:
+        point_forces = np.zeros((0, S, nb), np.complex128)
+    if point_forces.shape[0] not in (0, p_dofs.shape[0]):
+        raise ValueError("point_forces must have one row per point")
+    if point_forces.shape[0] == 0:
+        pf_dofs = np.zeros((0, nb, 4), np.int64)
+        pf_N = np.zeros((0, nb, 4))
+    else:
+        pf_dofs, pf_N = p_dofs, p_N
+    start = np.zeros(S, np.int64) if start is None else np.asarray(start, np.int64)
+    if start.shape != (S,) or start.min() < 0 or start.max() > nb:
+        raise ValueError(f"start must have shape ({S},) with values in [0, {nb}]")
+    if not (0 <= record_from <= nb):
+        raise ValueError(f"record_from={record_from!r} must lie in [0, {nb}]")
+    ut, rdiag, bw = _factor(M, C, K, dt, beta, gamma)
+    CK = sp.hstack([C, K], format="csr")
+    names, pptr, pidx, pw = _csr_rows(probes, n)
+    nrec = nb - record_from
+    rec_probe = np.zeros((len(names), 3, S, nrec), np.complex128)
+    if kinematics:
+        if point is None:
+            raise ValueError("kinematics=True needs point=(dofs, N, N_x, N_xx)")
+        k_dofs, k_N, k_Nx, k_Nxx = p_dofs, p_N, p_Nx, p_Nxx
+        rec_kin = np.zeros((3, p_dofs.shape[0], S, nrec), np.complex128)
+    else:
+        k_dofs = np.zeros((0, nb, 4), np.int64)
+        k_N = k_Nx = k_Nxx = np.zeros((0, nb, 4))
+        rec_kin = np.zeros((3, 0, S, 0), np.complex128)
+    ic_dofs = np.zeros(0, np.int64) if icwt_dofs is None else np.asarray(icwt_dofs, np.int64)
+    icw = (np.zeros(S, np.complex128) if icwt_weights is None
+           else np.asarray(icwt_weights, np.complex128))
+    if icw.shape != (S,):
+        raise ValueError(f"icwt_weights must have shape ({S},)")
+    cpg = int(columns_per_group)
+    n_groups = -(-S // cpg)
+    gstart = np.array([start[g * cpg:(g + 1) * cpg].min() for g in range(n_groups)],
+                      dtype=np.int64)
+    icwt_out = np.zeros((n_groups if ic_dofs.size else 1, 3, ic_dofs.size,
+                         nb if ic_dofs.size else 0))
+    status = np.full(n_groups, -1, np.int64)
+    from ttb.wdomain._lti_kernel import lti_kernel
+
+    lti_kernel(nb, float(dt), float(beta), float(gamma), CK.indptr.astype(np.int64),
+               CK.indices.astype(np.int64), CK.data.astype(float), n, ut, rdiag, gstart, cpg,
+               f_dofs, forcing, pf_dofs, pf_N, point_forces, pptr, pidx, pw, int(record_from),
+               rec_probe, k_N, k_Nx, k_Nxx, k_dofs, float(V), rec_kin, icw, ic_dofs, icwt_out,
+               status)
+    if (status >= 0).any():
+        g = int(np.argmax(status >= 0))
+        raise InstabilityError(f"integration along b blew up in columns {g * cpg}-"
+                               f"{min(S, (g + 1) * cpg) - 1} at step {int(status[g])}")
+    out = {"names": names, "probes": {nm: rec_probe[i] for i, nm in enumerate(names)},
+           "kin": rec_kin if kinematics else None,
+           "icwt": icwt_out.sum(axis=0) if ic_dofs.size else None, "bandwidth": bw}
+    return out
