@@ -28,7 +28,7 @@ PUB = "as-published"
 @pytest.fixture(scope="module")
 def cache():
     c = ex.ExplorerCache(n_cols=200, workers=2)
-    c.precompute([195.0, 350.0, 585.0], [PUB])
+    c.precompute([195.0, 292.5, 350.0, 585.0], [PUB])
     return c
 
 
@@ -64,10 +64,10 @@ def test_state_kinematics_and_marked_frequencies(cache):
 
 
 def test_resonant_speeds_put_the_scalogram_peak_at_f1(cache):
-    # V_n = f1 l_v / n: the largest coefficient inside the cone of influence sits at the
-    # bridge's first frequency at the resonant speeds 585 and 195 km/h (n = 1, 3), and the
-    # energy at the first resonance exceeds the non-resonant 350 km/h one.
-    for v in (585.0, 195.0):
+    # V_n = f1 l_v / n: the largest coefficient below 15 Hz inside the cone of influence sits
+    # at the bridge's first frequency at the resonant speeds 585, 292.5 and 195 km/h
+    # (n = 1, 2, 3), and the energy at the first resonance exceeds the non-resonant 350 km/h.
+    for v in (585.0, 292.5, 195.0):
         s = cache.get(v, PUB)
         assert s.peak_frequency == pytest.approx(s.f1, rel=0.05)
     assert cache.get(585.0, PUB).energy > 2 * cache.get(350.0, PUB).energy
@@ -154,9 +154,9 @@ def test_static_page_is_self_contained_and_holds_every_state(cache):
     assert "http" not in page and "cdn" not in page.lower() and "src=" not in page
     assert page.count("<canvas") == 1 and 'id="x1"' in page
     data = _blob(page)
-    assert [d["v"] for d in data["states"][PUB]] == [195.0, 350.0, 585.0]
+    assert [d["v"] for d in data["states"][PUB]] == [195.0, 292.5, 350.0, 585.0]
     assert len(data["cmap"]) == 256
-    assert 'value="1"' in page  # starts at the grid speed nearest 340 km/h: 350
+    assert 'value="2"' in page  # starts at the grid speed nearest 340 km/h: 350
     with pytest.raises(ValueError, match="must match"):
         ex.static_explorer_html(states, element_id="1 bad")
     with pytest.raises(ValueError, match="at least one"):
@@ -184,7 +184,8 @@ def test_static_page_draws_in_headless_chromium(cache):
     dom = proc.stdout
     assert 'data-ready="1"' in dom and 'data-drawn="1"' in dom, proc.stderr[-2000:]
     assert "350 km/h" in dom  # the label of the initial state
-    assert re.search(r"largest \|W\| inside the cone of influence at \d+\.\d\d Hz", dom)
+    assert re.search(r"largest \|W\| below 15 Hz inside the cone of influence at \d+\.\d\d Hz",
+                     dom)
 
 
 def test_plot_state_draws_history_and_scalogram(cache):

@@ -43,9 +43,9 @@ from numpy.typing import NDArray
 from ttb.params import Params
 from ttb.studies import as_published_parameters, recommended_parameters
 
-__all__ = ["VARIANTS", "SPEED_RANGE_KMH", "FREQ_RANGE", "PAPER_SPEEDS_KMH", "ExplorerState",
-           "ExplorerCache", "explorer_state", "explorer_speeds", "plot_state", "state_payload",
-           "static_explorer_html", "live_explorer"]
+__all__ = ["VARIANTS", "SPEED_RANGE_KMH", "FREQ_RANGE", "BRIDGE_BAND", "PAPER_SPEEDS_KMH",
+           "ExplorerState", "ExplorerCache", "explorer_state", "explorer_speeds", "plot_state",
+           "state_payload", "static_explorer_html", "live_explorer"]
 
 #: Model variants of the explorer: name -> function returning its parameters.
 VARIANTS: dict[str, Callable[[], Params]] = {
@@ -58,6 +58,9 @@ SPEED_RANGE_KMH = (90.0, 720.0)
 #: third order at 720 km/h (24 Hz), and f_1 = 6.5 Hz. Above it the mid-span acceleration holds
 #: the irregularity-driven track content (40-70 Hz), which would swamp the colour scale.
 FREQ_RANGE = (0.5, 30.0)
+#: Bridge-mode band (Hz) of :attr:`ExplorerState.peak_frequency`: f_1 and the loading orders
+#: that can meet it; above it lies irregularity-driven content (the solution chapter's split).
+BRIDGE_BAND = (FREQ_RANGE[0], 15.0)
 #: The speeds the paper discusses (Figs. 7-10), added to every explorer grid.
 PAPER_SPEEDS_KMH = (175.0, 195.0, 210.0, 292.5, 320.0, 350.0, 400.0, 550.0, 585.0, 680.0)
 _SIGNAL = "bridge_midspan_acc"
@@ -132,8 +135,10 @@ class ExplorerState:
 
     @property
     def peak_frequency(self) -> float:
-        """Frequency (Hz) of the largest scalogram coefficient inside the cone of influence."""
-        inside = self.freqs[:, None] >= self.coi[None, :]
+        """Frequency (Hz) of the largest scalogram coefficient inside the cone of influence and
+        the bridge-mode band :data:`BRIDGE_BAND` (below 15 Hz)."""
+        f = self.freqs[:, None]
+        inside = (f >= self.coi[None, :]) & (f >= BRIDGE_BAND[0]) & (f <= BRIDGE_BAND[1])
         s = np.where(inside, self.scalogram, -np.inf)
         return float(self.freqs[np.unravel_index(np.argmax(s), s.shape)[0]])
 
@@ -535,7 +540,7 @@ _JS = r"""
     ctx.fillStyle = "#000"; ctx.textAlign = "left";
     ctx.fillText("0", cbx + 15, T2 + H2 + 4); ctx.fillText(fmt(s.smax, 3), cbx + 15, T2 + 8);
     ctx.fillText("|W|", cbx + 15, T2 + H2 / 2);
-    info.textContent = "largest |W| inside the cone of influence at " + fmt(s.fpeak, 2)
+    info.textContent = "largest |W| below 15 Hz inside the cone of influence at " + fmt(s.fpeak, 2)
       + " Hz; f1 = " + fmt(s.f1, 2) + " Hz, V/lv = " + fmt(s.loading[0], 2) + " Hz";
   }
   function update() {
@@ -655,7 +660,7 @@ def live_explorer(cache: ExplorerCache, initial_kmh: float = 350.0,
 
             display(fig)
         status.value = (f"{'computed' if fresh else 'cached'}: {s.speed_kmh:g} km/h, "
-                        f"{s.variant}; peak {s.peak_acc:.3f} m/s², largest |W| at "
+                        f"{s.variant}; peak {s.peak_acc:.3f} m/s², largest |W| below 15 Hz at "
                         f"{s.peak_frequency:.2f} Hz")
         return s
 
