@@ -96,3 +96,22 @@ def test_09_scalograms_excitation_orders_depend_on_the_rail_mesh():
     assert A[6] > 0.8 * A[0] and A[2] > A[1]
     np.testing.assert_allclose(A[[1, 2, 6]], ref[[1, 2, 6]], rtol=0.1)
     assert out["pub"][0][0] / A[0] == pytest.approx(3.2 / 0.64, rel=0.15)
+
+
+def test_08_resonance_fig6_pattern_below_15_hz():
+    """Chapter 08: below 15 Hz the mid-span acceleration energy has the paper's Figure 6
+    pattern -- the largest value at V_1 = f1 l_v (585 km/h), a local peak at V_3 (195 km/h)
+    well above the transitional speeds 175 and 210 km/h, and little at V_2 (292.5 km/h), where
+    the span and bogie cancellation speeds (Yang, Yau & Hsu 1997) suppress the resonance.
+    Live, as published (the band below 15 Hz hardly depends on the rail mesh: chapter 08)."""
+    v_n = ttb.resonance_speeds(PARAMS)
+    np.testing.assert_allclose(v_n * 6.5 / PARAMS.bridge.natural_frequency(1),
+                               [585.0, 292.5, 195.0], rtol=1e-12)
+    assert abs(ttb.cancellation_speeds(PARAMS, "span", 3)[0] / v_n[1] - 1) < 0.03
+    speeds = [175.0, 195.0, 210.0, 292.5, 480.0, 550.0, 585.0, 680.0]
+    s = ttb.sweep(PARAMS, speeds, jobs=1, keep=["bridge_midspan_acc"])
+    e = dict(zip(speeds, s.energy(band=(0.0, 15.0)), strict=True))
+    assert max(e, key=e.get) == 585.0
+    assert e[195.0] > 3 * e[175.0] and e[195.0] > 3 * e[210.0]
+    assert e[292.5] < 0.2 * e[195.0] < 0.01 * e[585.0]
+    assert e[550.0] < 0.7 * e[585.0] and e[680.0] < 0.3 * e[585.0]
