@@ -23,6 +23,9 @@ parts:
       - file: book/03_track_bridge
       - file: book/04_irregularity
       - file: book/05_solution
+  - caption: Resonance analysis
+    chapters:
+      - file: book/09_scalograms
   - caption: Appendix
     chapters:
       - file: book/appendix_architecture

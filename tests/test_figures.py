@@ -188,8 +188,23 @@ def test_staggering_free_vibration_after_a_steady_forced_phase():
     s = tf.staggering(W, v, p)
     # (the steady band's long low-frequency wavelet smears the forced phase past the exit)
     assert s["passage_ratio"] < 0.05 < 1 < s["free_ratio"]
+    assert pt.leave_first < s["passage_start"] < s["passage_end"] < pt.exit
+    assert pt.enter < s["t_peak_steady"] < pt.exit and s["peak_ratio"] < 0.05
+    untrimmed = tf.staggering(W, v, p, trim=False)
+    assert untrimmed["passage_start"] == pytest.approx(pt.leave_first)
     with pytest.raises(ValueError, match=r"width=3.0 must lie in \(1, 2\]"):
         tf.staggering(W, v, p, width=3.0)
+
+
+def test_wavelet_half_width_is_the_cone_of_influence():
+    fs = 100.0
+    W = ttb.cwt(np.random.default_rng(0).standard_normal(3000), fs, freq_range=(1.0, 20.0))
+    for f in (2.0, 6.5):
+        d = tf.wavelet_half_width(W, f)
+        i = int(round(d * fs))
+        assert W.coi[i - 1] >= f >= W.coi[i + 1]
+    with pytest.raises(ValueError, match="f=0 must be a frequency > 0"):
+        tf.wavelet_half_width(W, 0)
 
 
 # ---------------------------------------------------------------------------------------
@@ -206,6 +221,8 @@ def test_make_figure_7_to_10_axes(fast_results):
     assert len(fig.axes) == 2 * 2 + 2  # scalograms + a colour bar per column
     labels = [a.get_ylabel() for a in fig.axes[-2:]]
     assert all("L1 norm." in lab for lab in labels)
+    fig = tf.make_figure(7, params=P, results=fast_results[:1], shared_scale=False)
+    assert len(fig.axes) == 2 + 2  # one colour bar per panel
     fig = tf.make_figure(10, params=P, results=fast_results)
     assert len(fig.axes) == 3 * 2 + 3  # scalograms + a colour bar per row
     _close_all()

@@ -69,6 +69,7 @@ __all__ = [
     "window_rate",
     "low_frequency_share",
     "staggering",
+    "wavelet_half_width",
     "feedback_shares",
     "peak_value",
     "static_order_amplitudes",
@@ -362,16 +363,34 @@ def low_frequency_share(x: ArrayLike, dt: float, band: tuple[float, float]) -> f
     return float(band_energy(x, dt, (lo, hi)) / total) if total > 0 else 0.0
 
 
+def wavelet_half_width(W: CWT, f: float) -> float:
+    """Time (s) over which the wavelet at frequency ``f`` spreads an event (the cone of
+    influence's e-folding half-width ``sqrt(2) sigma_t a``, as in ``W.coi``)."""
+    W = _check_W(W)
+    if not (isinstance(f, numbers.Real) and f > 0):
+        raise ValueError(f"f={f!r} must be a frequency > 0 (Hz)")
+    from ttb.wavelets import _time_spread
+
+    a = W.wavelet.center_frequency / (2.0 * math.pi * float(f))
+    return math.sqrt(2.0) * _time_spread(W.wavelet) * a
+
+
 def staggering(W: CWT, speed_kmh: float, params: Params | None = None,
-               width: float = 1.1, t_free: float = 1.0) -> dict[str, float]:
+               width: float = 1.1, t_free: float = 1.0, trim: bool = True
+               ) -> dict[str, float]:
     """Fig. 9's "peak staggering": mean band energy densities in three windows.
 
     Bands: transient ``[f_1 / width, f_1 width]`` and steady
     ``[f_L / width, f_L width]`` with ``f_L = V / l_v``. Windows: ``entry`` (the first
     wheelset crossing the span, :attr:`PassageTimes.enter` to ``leave_first``), ``passage``
-    (the span loaded by the periodic train, ``leave_first`` to ``exit - l_b / V``), ``free``
-    (``t_free`` s after the last wheelset leaves, clipped at the record's end). Returns the six
-    rates ``{window}_{band}`` and the ratios ``{window}_ratio`` = transient / steady.
+    (the span loaded by the periodic train, ``leave_first`` to ``exit - l_b / V``; with
+    ``trim`` shortened at both ends by :func:`wavelet_half_width` at ``f_1``, so that the
+    wavelet does not smear the entry and exit transients into it; never shorter than 0.1 s
+    around its centre), ``free`` (``t_free`` s after the last wheelset leaves, clipped at the
+    record's end). Returns the six rates ``{window}_{band}``, the ratios ``{window}_ratio`` =
+    transient / steady, the passage window ``passage_start``, ``passage_end`` (s), the instant
+    ``t_peak_steady`` (s) of the steady band's maximum (outside the cone of influence) and
+    ``peak_ratio``, transient / steady at that instant.
     """
     W = _check_W(W)
     p = _params(params)
@@ -384,18 +403,30 @@ def staggering(W: CWT, speed_kmh: float, params: Params | None = None,
     fL = float(loading_orders(speed_kmh, p, (1,))[0])
     T = (W.n_samples - 1) / W.fs
     span_time = p.bridge.l_b / (_speed(speed_kmh) / 3.6)
-    windows = {"entry": (pt.enter, pt.leave_first),
-               "passage": (pt.leave_first, max(pt.exit - span_time, pt.leave_first + 1e-3)),
+    p0, p1 = pt.leave_first, pt.exit - span_time
+    if trim:
+        d = wavelet_half_width(W, f1)
+        c = 0.5 * (p0 + p1)
+        p0, p1 = min(p0 + d, c - 0.05), max(p1 - d, c + 0.05)
+    windows = {"entry": (pt.enter, pt.leave_first), "passage": (p0, max(p1, p0 + 1e-3)),
                "free": (pt.exit, min(pt.exit + t_free, T))}
     bands = {"transient": (f1 / width, f1 * width), "steady": (fL / width, fL * width)}
     out: dict[str, float] = {}
+    dens = {}
     for bname, b in bands.items():
         e = band_energy_over_time(W, b)
+        dens[bname] = np.where(b[0] >= W.coi, e, np.nan)
         for wname, w in windows.items():
             out[f"{wname}_{bname}"] = window_rate(e, W.fs, w)
+    if np.all(np.isnan(dens["steady"])):
+        raise ValueError("the steady band lies below the cone of influence everywhere")
+    k = int(np.nanargmax(dens["steady"]))
+    out["t_peak_steady"] = k / W.fs
+    out["peak_ratio"] = float(dens["transient"][k] / dens["steady"][k])
     for wname in windows:
         s = out[f"{wname}_steady"]
         out[f"{wname}_ratio"] = out[f"{wname}_transient"] / s if s > 0 else math.inf
+    out["passage_start"], out["passage_end"] = windows["passage"]
     return out
 
 
@@ -473,7 +504,8 @@ def section33_measures(results: Any, params: Params | None = None,
     ``excitation_midspan`` / ``ballast_force_midspan``, orders 1..n_orders), ``resp_peak``
     (:func:`peak_value` of the mid-span acceleration in the bridge band), ``resp_band_energy``,
     ``resp_fraction`` (:func:`band_fraction`), ``resp_energy`` (Eq. 5), ``stagger``
-    (:func:`staggering`), and for every Fig. 10 signal present ``feedback`` with the share of
+    (:func:`staggering`), and at the Fig. 10 speeds, for every Fig. 10 signal present,
+    ``feedback`` with the share of
     its energy in the band (:func:`low_frequency_share`, band ``f_1 / 1.15 .. f_1 1.15``), its
     band energy and its scalogram peak.
     """
@@ -508,7 +540,7 @@ def section33_measures(results: Any, params: Params | None = None,
         dt = float(r.t[1] - r.t[0])
         fb = {}
         for s in FIG10_SIGNALS + ("bridge_midspan_acc",):
-            if s in r.signals:
+            if s in r.signals and v in FIGURE_SPEEDS_KMH[10]:
                 x = r[s]
                 fb[s] = {"share": low_frequency_share(x, dt, fb_band),
                          "band_energy": float(band_energy(x, dt, fb_band)),
@@ -598,9 +630,13 @@ def section33_claims(measures: dict[str, Any]) -> list[dict[str, Any]]:
             f"transient-band energy rate entry / passage / free, {sp}",
             "; ".join(f"{s['entry_transient']:.2e}/{s['passage_transient']:.2e}/"
                       f"{s['free_transient']:.2e}" for s in st), ok)
+        dom = all(s["peak_ratio"] < 1 for s in st)
+        add("9", "(stronger reading) the steady band overtakes the transient band at its peak",
+            f"transient / steady energy density at the steady band's peak, {sp}",
+            " / ".join(f"{s['peak_ratio']:.2f}" for s in st), dom)
         dom = all(s["passage_ratio"] < 1 for s in st)
-        add("9", "... the steady band exceeds the transient band during the passage",
-            f"transient / steady rate during the passage, {sp}",
+        add("9", "... and the steady band exceeds the transient band over the whole passage",
+            f"transient / steady mean rate in the (trimmed) passage window, {sp}",
             " / ".join(f"{s['passage_ratio']:.2f}" for s in st), dom)
         pk = [_get(m, v)["resp_peak"] for v in s9]
         add("9", "response values slightly higher at higher speed",
@@ -682,6 +718,7 @@ def excitation_response_pair(
     wavelet: Wavelet | None = None,
     n_orders: int = 3,
     title: str | None = None,
+    shared_scale: bool = True,
     **simulate_kwargs: Any,
 ):
     """Figs. 7-9 of [1]: excitation (left) and mid-span response (right) scalograms by speed.
@@ -699,6 +736,9 @@ def excitation_response_pair(
         Of the transforms (:func:`ttb.cwt`; default bump 5 / 0.6, L1, 16 voices, 1-32 Hz).
     n_orders : int
         Loading orders ``n V / l_v`` drawn as dashed lines (``f_1`` dotted).
+    shared_scale : bool, default True
+        One colour scale per column (its maximum outside the cones of influence); False: each
+        panel scaled to its own maximum, with its own colour bar.
 
     Returns
     -------
@@ -719,6 +759,8 @@ def excitation_response_pair(
     cols = (excitation, response)
     Ws = [[_thin(signal_cwt(r, name, freq_range, voices_per_octave, norm, wavelet))
            for name in cols] for r in res]
+    if shared_scale not in (True, False):
+        raise ValueError(f"shared_scale={shared_scale!r} must be True or False")
     vmax = [max(_vmax_outside_coi(row[c]) for row in Ws) for c in range(2)]
     n = len(res)
     fig, axes = plt.subplots(n, 2, figsize=(10.0, 2.3 * n + 0.6), layout="constrained",
@@ -732,7 +774,8 @@ def excitation_response_pair(
                  if freq_range[0] <= f <= freq_range[1]]
         for c in range(2):
             ax = axes[i, c]
-            plot_scalogram(row[c], ax=ax, freq_lines=lines, colorbar=False, vmax=vmax[c])
+            plot_scalogram(row[c], ax=ax, freq_lines=lines, colorbar=not shared_scale,
+                           vmax=vmax[c] if shared_scale else _vmax_outside_coi(row[c]))
             ax.axhline(f1, color="tab:red", ls=":", lw=1.1)
             ax.annotate(r"$f_1$", xy=(0.0, f1), xycoords=("axes fraction", "data"),
                         xytext=(3, 2), textcoords="offset points", color="tab:red",
@@ -742,7 +785,7 @@ def excitation_response_pair(
             if i < n - 1:
                 ax.set_xlabel("")
     unit = {"excitation_midspan": "N", "ballast_force_midspan": "N"}
-    for c, name in enumerate(cols):
+    for c, name in enumerate(cols if shared_scale else ()):
         sm = plt.cm.ScalarMappable(norm=plt.Normalize(0, vmax[c]), cmap="viridis")
         cb = fig.colorbar(sm, ax=axes[:, c], shrink=0.9, pad=0.01)
         cb.set_label(f"|W| of {_LABELS.get(name, name)} ({unit.get(name, 'm/s$^2$')}, "
