@@ -221,3 +221,13 @@ def test_live_explorer_follows_its_controls(cache):
         box.show(10.0, PUB)
     with pytest.raises(ValueError, match="cache must be an ExplorerCache"):
         ex.live_explorer({})
+
+
+def test_book_headline_converged_resonance():
+    # The explorer chapter's headline (book/10_explorer): at the converged setting the first
+    # resonance (585 km/h, V = f1 l_v) peaks at f1 and carries several times (8.4 in the book)
+    # the mid-span acceleration energy of the non-resonant 350 km/h.
+    c = ex.ExplorerCache(n_cols=64, workers=2)
+    s585, s350 = c.precompute([585.0, 350.0], ["converged"])
+    assert s585.peak_frequency == pytest.approx(s585.f1, rel=0.05)
+    assert 3 < s585.energy / s350.energy < 30

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import base64
 import html
+import io
 import json
 import math
 import struct
@@ -622,7 +623,7 @@ def static_explorer_html(states: Sequence[ExplorerState], element_id: str = "ttb
 # ipywidgets (live kernel)
 # ------------------------------------------------------------------------------------------
 def live_explorer(cache: ExplorerCache, initial_kmh: float = 350.0,
-                  variant: str = "converged", step_kmh: float = 2.5):
+                  variant: str = "converged", step_kmh: float = 2.5, dpi: int = 90):
     """The ipywidgets explorer: a speed slider, variant buttons, the figure of the state.
 
     States come from ``cache`` (computed on demand and kept when missing). Returns the
@@ -654,11 +655,13 @@ def live_explorer(cache: ExplorerCache, initial_kmh: float = 350.0,
         fresh = (speed.value, var.value) not in cache
         s = cache.get(speed.value, var.value)
         plot_state(s, fig)
+        buf = io.BytesIO()  # one draw, straight to PNG (no inline-backend "tight" re-draw)
+        fig.savefig(buf, format="png", dpi=dpi)
         out.clear_output(wait=True)
         with out:
-            from IPython.display import display
+            from IPython.display import Image, display
 
-            display(fig)
+            display(Image(data=buf.getvalue(), format="png"))
         status.value = (f"{'computed' if fresh else 'cached'}: {s.speed_kmh:g} km/h, "
                         f"{s.variant}; peak {s.peak_acc:.3f} m/s², largest |W| below 15 Hz at "
                         f"{s.peak_frequency:.2f} Hz")
