@@ -5,8 +5,10 @@ acceleration against speed, Section 3.2) and of the speed-dependent figures afte
 
 Parallelism
     Any :class:`concurrent.futures.Executor` runs the speeds: by default a
-    :class:`~concurrent.futures.ProcessPoolExecutor` with ``jobs`` workers (``jobs=1``: in
-    this process, no pool); a :class:`~concurrent.futures.ThreadPoolExecutor` works too (the
+    :class:`~concurrent.futures.ProcessPoolExecutor` with ``jobs`` workers, started by
+    ``fork`` on Linux (workers begin with ttb and the compiled kernel loaded; scripts need no
+    ``__main__`` guard), the platform default elsewhere (``jobs=1``: in this process, no
+    pool); a :class:`~concurrent.futures.ThreadPoolExecutor` works too (the
     compiled time loop releases the GIL), and so does a Dask client's
     ``client.get_executor()`` for users who outgrow one machine. The slowest speeds (lowest
     ``V``: the longest crossings) are submitted first, which balances the workers.
