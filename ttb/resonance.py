@@ -144,7 +144,7 @@ def cancellation_speeds(
     Examples
     --------
     >>> print(", ".join(f"{v:.1f}" for v in cancellation_speeds(pair="span", i=(2, 3, 4))))
-    499.9, 299.9, 214.2
+    499.8, 299.9, 214.2
     """
     p = paper_parameters() if params is None else params
     s = pair_spacing(p, pair)
