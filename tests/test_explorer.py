@@ -231,3 +231,14 @@ def test_book_headline_converged_resonance():
     s585, s350 = c.precompute([585.0, 350.0], ["converged"])
     assert s585.peak_frequency == pytest.approx(s585.f1, rel=0.05)
     assert 3 < s585.energy / s350.energy < 30
+
+
+def test_base64_never_spells_a_cdn_host():
+    # check_rendered.py rejects pages naming a CDN host; random base64 can spell one
+    for word in ("unpkg", "cdnjs", "UnPkG", "jsdelivr", "googleapis"):
+        blob = ("QUJD" + word + "RA==").encode()
+        text = ex._defang(blob.decode())
+        assert word.lower() not in text.lower()
+        assert base64.b64decode(text.replace(" ", "")) == base64.b64decode(blob)
+    raw = base64.b64decode("unpkgAAA")
+    assert "unpkg" not in ex._b64(raw) and base64.b64decode(ex._b64(raw)) == raw

@@ -30,6 +30,7 @@ import html
 import io
 import json
 import math
+import re
 import struct
 import threading
 import zlib
@@ -344,8 +345,19 @@ def plot_state(state: ExplorerState, fig=None, acc_lim: float | None = None):
 # ------------------------------------------------------------------------------------------
 # Static HTML/JS explorer (no kernel)
 # ------------------------------------------------------------------------------------------
-def _b64(a: NDArray) -> str:
-    return base64.b64encode(np.ascontiguousarray(a).tobytes()).decode("ascii")
+#: Words a static page must not contain (scripts/check_rendered.py rejects any page that names a
+#: CDN host); base64 text can spell them by chance, so a space is put inside each occurrence
+#: (``atob`` and data-URL decoding skip ASCII whitespace).
+_FORBIDDEN = re.compile(r"cdnjs|jsdelivr|unpkg|googleapis", re.IGNORECASE)
+
+
+def _defang(text: str) -> str:
+    return _FORBIDDEN.sub(lambda m: m.group(0)[:2] + " " + m.group(0)[2:], text)
+
+
+def _b64(data: bytes | NDArray) -> str:
+    raw = data if isinstance(data, bytes) else np.ascontiguousarray(data).tobytes()
+    return _defang(base64.b64encode(raw).decode("ascii"))
 
 
 def _png_gray(img: NDArray) -> bytes:
@@ -404,7 +416,7 @@ def state_payload(state: ExplorerState, n_line: int = 600) -> dict[str, Any]:
         "tc0": float(state.t_cols[0]), "tc1": float(state.t_cols[-1]),
         "nc": int(state.t_cols.size), "nf": int(state.freqs.size),
         "fmax": float(state.freqs[0]), "fmin": float(state.freqs[-1]),
-        "smax": smax, "img": base64.b64encode(_png_gray(img)).decode("ascii"),
+        "smax": smax, "img": _b64(_png_gray(img)),
         "coi": [round(float(c), 4) for c in state.coi],
         "f1": state.f1, "loading": list(state.loading),
         "ton": state.t_on, "toff": state.t_off,
@@ -579,8 +591,6 @@ def static_explorer_html(states: Sequence[ExplorerState], element_id: str = "ttb
     initial_kmh : float
         Speed shown first (the nearest of the grid).
     """
-    import re
-
     if not states:
         raise ValueError("states must contain at least one ExplorerState")
     if not re.fullmatch(r"[A-Za-z][A-Za-z0-9_-]*", element_id):
