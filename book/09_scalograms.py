@@ -152,7 +152,7 @@ for name, m in (("converged", M), ("as published", STORED["as_published"]),
 #   larger at 3.2 m): $F_r$ at a node is a mesh quantity, not a physical force. The ballast
 #   force into the deck, the mesh-independent reading, also has its third order as large as
 #   the first and a seventh at about 0.7 of it.
-# * **"The value does not change with speed"** holds for the static part (eq-scal-orders) and
+# * **"The value does not change with speed"** holds for the static part ({eq}`eq-scal-orders`) and
 #   hence at 3.2 m (spread 16 %, mostly 680 km/h) and without the wheelset inertia (spread
 #   4 %). With the wheelset inertia at 0.64 m the dynamic wheel force (the wheel bouncing on
 #   the discretely supported rail) lowers the first order by 30-55 % at 320-400 km/h: the
