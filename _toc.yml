@@ -25,6 +25,7 @@ parts:
       - file: book/05_solution
   - caption: Resonance analysis
     chapters:
+      - file: book/08_resonance
       - file: book/09_scalograms
   - caption: Appendix
     chapters:
