@@ -57,13 +57,16 @@ from ttb.track_bridge import RailInterpolation, bridge_frequencies, build_track_
 __all__ = ["simulate", "simulate_many", "Result", "build_problem", "BareBridge", "SIGNALS",
            "METHODS", "LOADS", "COURANT_MAX", "substeps_for"]
 
-METHODS = ("monolithic", "iteration")
+METHODS = ("monolithic", "iteration", "cwt")
 LOADS = ("interaction", "moving_force")
 SIGNALS = ("bridge_midspan_disp", "bridge_midspan_acc", "rail_mid_acc", "sleeper_mid_acc",
            "car1_acc", "excitation_midspan", "ballast_force_midspan", "wheel_rail_force")
 _OPTIONS = ("form", "criterion", "tol", "max_iter", "relaxation", "newmark", "t_end",
             "progress", "track", "dt", "l_re", "store", "substeps", "engine",
-            "wheelset_inertia")
+            "wheelset_inertia", "coupling", "inertia", "wavelet", "freq_range", "n_scales",
+            "voices_per_octave", "residual", "lead_tol")
+_CWT_OPTIONS = ("coupling", "inertia", "wavelet", "freq_range", "n_scales", "voices_per_octave",
+                "residual", "lead_tol", "criterion", "tol", "max_iter")
 
 #: Largest rail-element Courant number ``V dt / l_re`` at which average-acceleration Newmark
 #: stays stable with the moving-mass terms (Floquet analysis of the wheel on the periodic
@@ -90,6 +93,25 @@ class Result:
     t: NDArray
     signals: dict[str, NDArray]
     info: dict[str, Any] = field(default_factory=dict)
+    scalograms: dict[str, Any] = field(default_factory=dict, repr=False)
+
+    def scalogram(self, name: str, **cwt_kwargs: Any):
+        """CWT of a named signal.
+
+        With ``method="cwt"`` the wavelet-domain solution itself is returned where it was kept
+        (``bridge_midspan_disp``/``_acc``, ``rail_mid_acc``, ``sleeper_mid_acc``,
+        ``car1_acc``: L1, the solver's bank); otherwise (or with ``cwt_kwargs``) the CWT of the
+        time history, :func:`ttb.cwt` with ``fs = 1 / dt``.
+        """
+        if name in self.scalograms and not cwt_kwargs:
+            return self.scalograms[name]
+        from ttb.wavelets import cwt
+
+        x = self[name]
+        if x.ndim != 1:
+            raise ValueError(f"{name!r} is not a single signal (shape {x.shape}); index it "
+                             "and call ttb.cwt directly")
+        return cwt(x, 1.0 / float(self.t[1] - self.t[0]), **cwt_kwargs)
 
     def __getitem__(self, name: str) -> NDArray:
         try:
@@ -231,6 +253,17 @@ def _validate(method, loads, speed_kmh, options) -> dict[str, Any]:
         raise ValueError(f"dt={o['dt']!r} must lie in (0, 0.01] s")
     if "l_re" in o and not (isinstance(o["l_re"], (int, float)) and o["l_re"] > 0):
         raise ValueError(f"l_re={o['l_re']!r} must be > 0 (m)")
+    if method == "cwt":
+        from ttb.wdomain.solve import CwtOptions
+
+        kw = {k: options[k] for k in _CWT_OPTIONS if k in options}
+        o["cwt"] = CwtOptions(**kw).validate()
+        if loads != "interaction":
+            raise ValueError("method='cwt' needs loads='interaction'")
+    else:
+        bad = [k for k in _CWT_OPTIONS[:8] if k in o]
+        if bad:
+            raise ValueError(f"option(s) {bad} only apply to method='cwt'")
     o["progress"] = _progress_fn(o.get("progress"))
     return o
 
@@ -372,6 +405,12 @@ def simulate(
         ``"monolithic"``: train and track-bridge solved together every step (the reference).
         ``"iteration"``: the intersystem iteration of Fig. 4 (whole histories exchanged, rigid
         track first); see :func:`ttb.coupling.iteration.solve_iteration`.
+        ``"cwt"``: the same iteration in the wavelet domain (Section 2.4: both subsystems
+        integrated along b for all scales, time histories by ICWT); options ``coupling``
+        ("exact" | "paper"), ``inertia`` ("implicit" | "lagged"), ``wavelet``,
+        ``freq_range`` (Hz, default (1, 100)), ``n_scales`` / ``voices_per_octave``,
+        ``residual``, ``lead_tol`` -- see :mod:`ttb.wdomain.solve`. ``Result.scalogram(name)``
+        returns the wavelet-domain solution.
     loads : {"interaction", "moving_force"}
         ``"moving_force"``: constant loads ``(m_w + m_b/2 + m_c/4) g`` at the wheel positions,
         no vehicle dynamics (irregularity ignored).
@@ -445,6 +484,12 @@ def simulate(
         F = forces
         info.update(iterations=0, residual_history=[], converged=True)
         train = False
+    elif method == "cwt":
+        from ttb.wdomain.solve import solve_cwt
+
+        out, F, c_info, scal = solve_cwt(prob, model, o["cwt"], progress=o["progress"])
+        info.update(c_info)
+        train = True
     elif method == "monolithic":
         out = Stepper(prob, "coupled").run(u0=_train_initial(prob), store_all=store_all,
                                            progress=o["progress"], engine=o["engine"])
@@ -471,7 +516,15 @@ def simulate(
     if store_all:
         info["states"] = states
     info["wall_time"] = time.perf_counter() - t0
-    return Result(t, signals, info)
+    res = Result(t, signals, info)
+    if method == "cwt":
+        if n_sub > 1:
+            scal = {k: dataclasses.replace(W, coefs=W.coefs[..., ::n_sub].copy(),
+                                           fs=W.fs / n_sub, coi=W.coi[::n_sub],
+                                           signal=W.signal[::n_sub])
+                    for k, W in scal.items()}
+        res.scalograms.update(scal)
+    return res
 
 
 def simulate_many(

@@ -125,31 +125,38 @@ def transform(x: NDArray, bank: Bank, n_lead: int, n_tail: int, columns=None) ->
     """Wavelet-domain columns of real signals on the b-grid (lead-in, record).
 
     ``x`` (..., nt) is zero before the record and after it; the result ``(..., C, n_lead + nt)``
-    holds the L1 CWT at the chosen columns (indices into the bank; the residual column, if
-    any, has index ``bank.n_scales``) for ``b`` from ``-n_lead dt`` to the record's end. The
-    transform is a linear convolution: the FFT length covers lead-in, record and ``n_tail``
-    zeros (>= the longest wavelet's half-support), so nothing wraps around.
+    holds the L1 CWT at the chosen columns (a contiguous range of bank indices; the residual
+    column, if any, has index ``bank.n_scales``) for ``b`` from ``-n_lead dt`` to the record's
+    end. The transform is a linear convolution: the periodic FFT length covers lead-in, record
+    and ``n_tail`` zeros (>= the longest wavelet's half-support), so nothing wraps around. The
+    scales go through :func:`ttb.cwt` (``boundary="periodic"``: for the bump, its exact pruned
+    inverse FFTs).
     """
+    from ttb.wavelets import cwt
+
     x = np.asarray(x, dtype=float)
     nt = x.shape[-1]
     nb = n_lead + nt
     n_fft = sfft.next_fast_len(nb + n_tail, real=True)
     cols = np.arange(bank.n_columns) if columns is None else np.asarray(columns, dtype=int)
-    X = sfft.rfft(x, n=n_fft, axis=-1)  # x at index 0.. ; shift to n_lead below
-    # place the record at n_lead: multiply by exp(-i w n_lead)
-    k = np.arange(n_fft // 2 + 1)
-    X = X * np.exp(-2j * np.pi * k * n_lead / n_fft)
-    half = filter_bank(n_fft, bank.fs, bank.wavelet, scales=bank.scales, norm="l1",
-                       onesided=True)
+    if cols.size and np.any(np.diff(cols) != 1):
+        raise ValueError("columns must be a contiguous range of bank indices")
+    xp = np.zeros(x.shape[:-1] + (n_fft,))
+    xp[..., n_lead:nb] = x
     out = np.empty(x.shape[:-1] + (cols.size, nb), dtype=np.complex128)
-    for ci, c in enumerate(cols.tolist()):  # columns are few per call (blocks)
-        if c < bank.n_scales:
-            spec = np.zeros(x.shape[:-1] + (n_fft,), dtype=np.complex128)
-            spec[..., : n_fft // 2 + 1] = X * half[c]
-            out[..., ci, :] = sfft.ifft(spec, axis=-1)[..., :nb]
-        else:
-            R = _residual_filter(bank, n_fft)
-            out[..., ci, :] = sfft.irfft(X * R, n=n_fft, axis=-1)[..., :nb]
+    sc = cols[cols < bank.n_scales]
+    if sc.size:
+        f_hi, f_lo = float(bank.freqs[sc[0]]), float(bank.freqs[sc[-1]])
+        if sc.size == 1:  # a one-scale grid: widen the range by less than one voice
+            f_lo = f_hi * 2.0 ** (-0.5 / bank.voices_per_octave)
+        W = cwt(xp, bank.fs, bank.wavelet, voices_per_octave=bank.voices_per_octave,
+                freq_range=(f_lo, f_hi), norm="l1", boundary="periodic")
+        if W.scales.size != sc.size or not np.allclose(W.scales, bank.scales[sc], rtol=1e-12):
+            raise RuntimeError("scale grid of the block does not match the bank")
+        out[..., : sc.size, :] = W.coefs[..., :nb]
+    if cols.size > sc.size:  # the residual column
+        R = _residual_filter(bank, n_fft)
+        out[..., sc.size, :] = sfft.irfft(sfft.rfft(xp, axis=-1) * R, n=n_fft, axis=-1)[..., :nb]
     return out
 
 

@@ -32,7 +32,7 @@ MIN_TOL = 1e-12
 @functools.lru_cache(maxsize=64)
 def _envelope(wavelet: Wavelet) -> tuple[NDArray, NDArray]:
     """(t, running max of |psi| from t to infinity) / peak, for t >= 0 in units of scale."""
-    t = np.linspace(0.0, 600.0, 240001)
+    t = np.linspace(0.0, 600.0, 24001)
     p = np.abs(wavelet.psi(t))
     q = np.abs(wavelet.psi(-t))
     e = np.maximum(p, q)
