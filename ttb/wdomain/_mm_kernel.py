@@ -23,35 +23,69 @@ _FM = {"contract"}  # allow fused multiply-add, keep IEEE semantics for NaN/inf 
 
 
 @njit(cache=True, nogil=True, fastmath=_FM)
-def banded_solve_many(ut, rdiag, R, w):
+def banded_solve_many(lf, lb, rdiag, R, w):
     """Solve ``U^T U X = R`` in place for the columns ``R[:, :w]``.
 
-    ``ut[j, b + i - j] = U[i, j]`` for ``j - b <= i <= j`` (the transposed upper banded
-    Cholesky factor of :mod:`ttb.coupling._kernel`), ``rdiag = 1 / diag(U)``. Both sweeps
-    touch rows of ``R`` only, each row a contiguous run of ``w`` columns.
+    ``U`` is the upper banded Cholesky factor (half-bandwidth ``b``) of ``S0 = U^T U``:
+    ``lf[j, kk] = U[j - b + kk, j]`` (``kk < b``, zero where ``j - b + kk < 0``: the transposed
+    layout of :mod:`ttb.coupling._kernel`), ``lb[j, t] = U[j, j + 1 + t]`` (zero beyond
+    ``n``), ``rdiag = 1 / diag(U)``. Both sweeps are in dot form, four band entries at a time:
+    every inner loop is a contiguous sweep over the ``w`` columns of one row of ``R``.
     """
     n = R.shape[0]
-    b = ut.shape[1] - 1
+    b = lf.shape[1]
     for j in range(n):  # forward: U^T y = r
-        k0 = b - j if j < b else 0
-        for kk in range(k0, b):
-            f = ut[j, kk]
+        kk = b - j if j < b else 0
+        rj = R[j]
+        while kk + 4 <= b:
             i = j - b + kk
+            f0 = lf[j, kk]
+            f1 = lf[j, kk + 1]
+            f2 = lf[j, kk + 2]
+            f3 = lf[j, kk + 3]
+            r0 = R[i]
+            r1 = R[i + 1]
+            r2 = R[i + 2]
+            r3 = R[i + 3]
             for c in range(w):
-                R[j, c] -= f * R[i, c]
+                rj[c] -= f0 * r0[c] + f1 * r1[c] + f2 * r2[c] + f3 * r3[c]
+            kk += 4
+        while kk < b:
+            f0 = lf[j, kk]
+            r0 = R[j - b + kk]
+            for c in range(w):
+                rj[c] -= f0 * r0[c]
+            kk += 1
         d = rdiag[j]
         for c in range(w):
-            R[j, c] *= d
-    for j in range(n - 1, -1, -1):  # back: U x = y (axpy form)
+            rj[c] *= d
+    for j in range(n - 1, -1, -1):  # back: U x = y
+        tm = n - 1 - j
+        if tm > b:
+            tm = b
+        rj = R[j]
+        t = 0
+        while t + 4 <= tm:
+            f0 = lb[j, t]
+            f1 = lb[j, t + 1]
+            f2 = lb[j, t + 2]
+            f3 = lb[j, t + 3]
+            r0 = R[j + 1 + t]
+            r1 = R[j + 2 + t]
+            r2 = R[j + 3 + t]
+            r3 = R[j + 4 + t]
+            for c in range(w):
+                rj[c] -= f0 * r0[c] + f1 * r1[c] + f2 * r2[c] + f3 * r3[c]
+            t += 4
+        while t < tm:
+            f0 = lb[j, t]
+            r0 = R[j + 1 + t]
+            for c in range(w):
+                rj[c] -= f0 * r0[c]
+            t += 1
         d = rdiag[j]
         for c in range(w):
-            R[j, c] *= d
-        k0 = b - j if j < b else 0
-        for kk in range(k0, b):
-            f = ut[j, kk]
-            i = j - b + kk
-            for c in range(w):
-                R[i, c] -= f * R[j, c]
+            rj[c] *= d
 
 
 @njit(cache=True, nogil=True)
@@ -164,18 +198,19 @@ def prepare_contact(dofs, Nw, Nxw, Nxxw, Gc, cidx, dt, beta, gamma, V, mw):
 
 @njit(cache=True, nogil=True, fastmath=_FM)
 def run_block(cols, starts, nb, dt, beta, gamma, V, implicit, crossover,
-              rp, ci, cv, kv, ut, rdiag,
+              rp, ci, cv, kv, lf, lb, rdiag,
               fd, fv, has_forcing, Qv, has_q, has_point,
               mk, wid, D, N, Nx, Nxx, R, Av, Au, capinv, nu, uc, umap, Gc,
-              pdofs, pw, pk, out_p,
+              pdofs, pw, pk, rec0, out_p,
               want_kin, out_kin,
               iw, idofs, out_i):
     """Integrate the columns ``cols`` (sorted by ``starts``) over the b-grid.
 
     ``fv, Qv`` are float views (..., S, 2 nb) of the complex forcing and point forces,
-    ``out_p (P, 3, S, 2 nb)`` and ``out_kin (3, n_w, S, 2 nb)`` float views of the complex
-    outputs (columns of this block only are written), ``out_i (3, k, nb)`` this block's part
-    of the streamed ICWT sums, ``iw (S, 2)`` the real and imaginary ICWT weights.
+    ``out_p (P, 3, S, 2 (nb - rec0))`` and ``out_kin (3, n_w, S, 2 (nb - rec0))`` float views
+    of the complex outputs from step ``rec0`` on (columns of this block only are written),
+    ``out_i (3, k, nb)`` this block's part of the streamed ICWT sums, ``iw (S, 2)`` the real
+    and imaginary ICWT weights.
     Returns ``-1``, or the first step at which the state became non-finite or exploded.
     """
     n = rp.size - 1
@@ -210,14 +245,29 @@ def run_block(cols, starts, nb, dt, beta, gamma, V, implicit, crossover,
                 X[1, i, c] += c_v * a
         # r = f - C v~ - K u~
         for i in range(n):
+            ri = Rb[i]
             for c in range(w):
-                Rb[i, c] = 0.0
-            for p in range(rp[i], rp[i + 1]):
-                j = ci[p]
-                cc = cv[p]
-                kk = kv[p]
+                ri[c] = 0.0
+            p = rp[i]
+            while p + 2 <= rp[i + 1]:
+                c0 = cv[p]
+                k0 = kv[p]
+                c1 = cv[p + 1]
+                k1 = kv[p + 1]
+                v0 = X[1, ci[p]]
+                u0 = X[0, ci[p]]
+                v1 = X[1, ci[p + 1]]
+                u1 = X[0, ci[p + 1]]
                 for c in range(w):
-                    Rb[i, c] -= cc * X[1, j, c] + kk * X[0, j, c]
+                    ri[c] -= c0 * v0[c] + k0 * u0[c] + c1 * v1[c] + k1 * u1[c]
+                p += 2
+            if p < rp[i + 1]:
+                c0 = cv[p]
+                k0 = kv[p]
+                v0 = X[1, ci[p]]
+                u0 = X[0, ci[p]]
+                for c in range(w):
+                    ri[c] -= c0 * v0[c] + k0 * u0[c]
         if has_forcing:
             for q in range(n_in):
                 d = fd[q]
@@ -254,7 +304,7 @@ def run_block(cols, starts, nb, dt, beta, gamma, V, implicit, crossover,
                     if f != 0.0:
                         for c in range(w):
                             Rb[d, c] += f * ev[i, c]
-        banded_solve_many(ut, rdiag, Rb, w)  # y0 = S0^-1 r
+        banded_solve_many(lf, lb, rdiag, Rb, w)  # y0 = S0^-1 r
         if m > 0 and implicit:
             # e = b - R y0,  lambda = capinv e,  a = y0 + S0^-1 N^T lambda
             for i in range(m):
@@ -284,10 +334,26 @@ def run_block(cols, starts, nb, dt, beta, gamma, V, implicit, crossover,
                             for c in range(w):
                                 eu[u, c] += f * lam[i, c]
                 for i in range(n):
-                    for u in range(nuk):
-                        g = Gc[i, uc[k, u]]
+                    ri = Rb[i]
+                    u = 0
+                    while u + 4 <= nuk:
+                        g0 = Gc[i, uc[k, u]]
+                        g1 = Gc[i, uc[k, u + 1]]
+                        g2 = Gc[i, uc[k, u + 2]]
+                        g3 = Gc[i, uc[k, u + 3]]
+                        e0 = eu[u]
+                        e1 = eu[u + 1]
+                        e2 = eu[u + 2]
+                        e3 = eu[u + 3]
                         for c in range(w):
-                            Rb[i, c] += g * eu[u, c]
+                            ri[c] += g0 * e0[c] + g1 * e1[c] + g2 * e2[c] + g3 * e3[c]
+                        u += 4
+                    while u < nuk:
+                        g0 = Gc[i, uc[k, u]]
+                        e0 = eu[u]
+                        for c in range(w):
+                            ri[c] += g0 * e0[c]
+                        u += 1
             else:  # a second banded solve
                 for i in range(n):
                     for c in range(w):
@@ -299,7 +365,7 @@ def run_block(cols, starts, nb, dt, beta, gamma, V, implicit, crossover,
                         if f != 0.0:
                             for c in range(w):
                                 R2[d, c] += f * lam[i, c]
-                banded_solve_many(ut, rdiag, R2, w)
+                banded_solve_many(lf, lb, rdiag, R2, w)
                 for i in range(n):
                     for c in range(w):
                         Rb[i, c] += R2[i, c]
@@ -320,7 +386,8 @@ def run_block(cols, starts, nb, dt, beta, gamma, V, implicit, crossover,
         if not finite or not (big < _BLOWUP):
             return k
         # outputs
-        for p in range(P):
+        kr = 2 * (k - rec0)
+        for p in range(P if k >= rec0 else 0):
             for r in range(3):
                 for l_ in range(act):
                     s = cols[l_]
@@ -331,9 +398,9 @@ def run_block(cols, starts, nb, dt, beta, gamma, V, implicit, crossover,
                         f = pw[p, q]
                         zr += f * X[r, d, 2 * l_]
                         zi += f * X[r, d, 2 * l_ + 1]
-                    out_p[p, r, s, 2 * k] = zr
-                    out_p[p, r, s, 2 * k + 1] = zi
-        if want_kin:
+                    out_p[p, r, s, kr] = zr
+                    out_p[p, r, s, kr + 1] = zi
+        if want_kin and k >= rec0:
             for i in range(m):
                 j = wid[k, i]
                 for l_ in range(act):
@@ -352,9 +419,9 @@ def run_block(cols, starts, nb, dt, beta, gamma, V, implicit, crossover,
                             z1 += f * X[1, d, c] + V * fx * X[0, d, c]
                             z2 += (f * X[2, d, c] + 2.0 * V * fx * X[1, d, c]
                                    + V * V * fxx * X[0, d, c])
-                        out_kin[0, j, s, 2 * k + h] = z0
-                        out_kin[1, j, s, 2 * k + h] = z1
-                        out_kin[2, j, s, 2 * k + h] = z2
+                        out_kin[0, j, s, kr + h] = z0
+                        out_kin[1, j, s, kr + h] = z1
+                        out_kin[2, j, s, kr + h] = z2
         for q in range(n_i):
             d = idofs[q]
             for r in range(3):

@@ -112,8 +112,8 @@ def integrate_moving_mass(
     C: Any,
     K: Any,
     dt: float,
-    beta: float,
-    gamma: float,
+    beta: float = 0.25,
+    gamma: float = 0.5,
     *,
     forcing_dofs: ArrayLike | None = None,
     forcing: ArrayLike | None = None,
@@ -126,6 +126,8 @@ def integrate_moving_mass(
     start: ArrayLike | None = None,
     m_w: float = 0.0,
     V: float = 0.0,
+    record_from: int = 0,
+    n_columns: int | None = None,
     workers: int | None = None,
 ) -> dict[str, Any]:
     """Newmark along ``b`` of ``S`` wavelet-domain columns with a moving added mass.
@@ -158,11 +160,12 @@ def integrate_moving_mass(
         Wheel forces ``Q`` applied as ``N^T Q`` (Eq. 32), i.e. everything but the implicit
         ``-m_w z''`` (in the time-domain analogue: ``W - m_w z_ir'' +`` suspension force).
     probes : dict name -> (dofs (k,), weights (k,)), optional
-        Signals ``weights @ U[dofs]``; ``out["probes"][name]`` complex (3, S, nb): disp, vel,
-        acc.
+        Signals ``weights @ U[dofs]``; ``out["probes"][name]`` complex (3, S, nb - record_from):
+        disp, vel, acc.
     kinematics : bool
-        Also return ``out["kin"]`` complex (3, n_w, S, nb): the rail under each wheel, ``N U``,
-        ``N U' + V N_x U``, ``N U'' + 2 V N_x U' + V^2 N_xx U`` (zero off the rail).
+        Also return ``out["kin"]`` complex (3, n_w, S, nb - record_from): the rail under each
+        wheel, ``N U``, ``N U' + V N_x U``, ``N U'' + 2 V N_x U' + V^2 N_xx U`` (zero off the
+        rail).
     icwt_weights : complex (S,), optional, with icwt_dofs : int (k,)
         Streamed real sums ``Re(sum_s w_s U[d, s])`` for u, v, a at the DOFs ``d``:
         ``out["icwt"]`` float (3, k, nb), without storing ``U``.
@@ -172,14 +175,21 @@ def integrate_moving_mass(
         Moving added mass (kg), >= 0; 0 gives the LTI system driven by ``N^T Q``.
     V : float
         Speed of the wheels along the rail (m/s), for the convective terms.
+    record_from : int
+        First step stored in ``probes`` and ``kin`` (``0 <= record_from <= nb``); the ICWT
+        sums cover all steps.
+    n_columns : int, optional
+        Number of columns ``S`` when neither ``forcing`` nor ``point_forces`` is given (the
+        response is then zero; for interface symmetry with :func:`ttb.wdomain.along_b.integrate`).
     workers : int, optional
         Threads (column blocks); default ``min(os.cpu_count(), S)``.
 
     Returns
     -------
-    dict with ``"probes"`` (dict of complex (3, S, nb)), ``"kin"`` (complex (3, n_w, S, nb)
-    or None), ``"icwt"`` (float (3, k, nb) or None), ``"icwt_dofs"``, ``"start"`` (S,),
-    ``"S"``, ``"nb"``.
+    dict with ``"probes"`` (dict of complex (3, S, nb - record_from)), ``"kin"`` (complex
+    (3, n_w, S, nb - record_from) or None), ``"icwt"`` (float (3, k, nb) or None),
+    ``"names"`` (probe names), ``"icwt_dofs"``, ``"start"`` (S,), ``"S"``, ``"nb"``,
+    ``"bandwidth"`` (half-bandwidth of ``S0``).
 
     Raises
     ------
@@ -213,9 +223,9 @@ def integrate_moving_mass(
                          "or kinematics=True")
     if (icwt_weights is None) != (icwt_dofs is None):
         raise ValueError("icwt_weights and icwt_dofs must be given together")
-    if forcing is None and point_forces is None:
-        raise ValueError("give forcing (with forcing_dofs) and/or point_forces: they set the "
-                         "number of columns S and of steps nb")
+    if forcing is None and point_forces is None and (n_columns is None or point is None):
+        raise ValueError("give forcing (with forcing_dofs) and/or point_forces (they set the "
+                         "number of columns S and of steps nb), or n_columns with point")
     S = nb = None
     if forcing is not None:
         fd = _int_array(forcing_dofs, "forcing_dofs", 1)
@@ -231,8 +241,8 @@ def integrate_moving_mass(
             raise ValueError("point must be a tuple (dofs, N, N_x, N_xx)")
         pdof = _int_array(point[0], "point[0] (dofs)", 3)
         if pdof.shape[2] != 4 or (nb is not None and pdof.shape[1] != nb):
-            raise ValueError(f"point arrays must have shape (n_w, nb{'' if nb is None else '=' + str(nb)}, 4), "
-                             f"got {pdof.shape}")
+            want = "nb" if nb is None else str(nb)
+            raise ValueError(f"point arrays must have shape (n_w, {want}, 4), got {pdof.shape}")
         if pdof.size and (pdof.min() < -1 or pdof.max() >= n):
             raise ValueError(f"point dofs must lie in [-1, {n}), got range "
                              f"[{pdof.min()}, {pdof.max()}]")
@@ -251,6 +261,14 @@ def integrate_moving_mass(
     if point_forces is not None:
         Q = _complex3(point_forces, "point_forces", (n_w, S, nb))
         S = Q.shape[1] if S is None else S
+    if S is None:
+        if not isinstance(n_columns, (int, np.integer)) or n_columns < 1:
+            raise ValueError(f"n_columns must be a positive integer, got {n_columns!r}")
+        S = int(n_columns)
+    if not isinstance(record_from, (int, np.integer)) or not 0 <= record_from <= nb:
+        raise ValueError(f"record_from must be an integer in [0, {nb}], got {record_from!r}")
+    record_from = int(record_from)
+    nrec = nb - record_from
     if S == 0 or nb == 0:
         raise ValueError(f"need at least one column and one step, got S={S}, nb={nb}")
     if start is None:
@@ -308,8 +326,11 @@ def integrate_moving_mass(
     except np.linalg.LinAlgError:
         raise ValueError("M + gamma dt C + beta dt^2 K must be positive definite") from None
     bw = cb.shape[0] - 1
-    ut = np.ascontiguousarray(cb.T)  # ut[j, b + i - j] = U[i, j]
-    ut[np.arange(n)[:, None] + np.arange(bw + 1)[None, :] < bw] = 0.0
+    lf = np.ascontiguousarray(cb[:bw].T)  # lf[j, kk] = U[j - bw + kk, j]
+    lf[np.arange(n)[:, None] + np.arange(bw)[None, :] < bw] = 0.0
+    lb = np.zeros((n, bw))  # lb[j, t] = U[j, j + 1 + t]
+    for t in range(1, bw + 1):  # once per band
+        lb[: n - t, t - 1] = cb[bw - t, t:]
     rdiag = 1.0 / cb[-1]
     pat = sp.csr_matrix((abs(Cc) + abs(Kc)) != 0)  # union pattern of C and K
     pat.sort_indices()
@@ -348,8 +369,8 @@ def integrate_moving_mass(
     fv = F.view(np.float64) if forcing is not None else np.zeros((0, 1, 2))
 
     # ------------------------------------------------------------ outputs
-    out_p = np.zeros((len(pnames), 3, S, nb), dtype=np.complex128)
-    kin = np.zeros((3, n_w, S, nb), dtype=np.complex128) if kinematics else \
+    out_p = np.zeros((len(pnames), 3, S, nrec), dtype=np.complex128)
+    kin = np.zeros((3, n_w, S, nrec), dtype=np.complex128) if kinematics else \
         np.zeros((3, 1, 1, 1), dtype=np.complex128)
     out_pv = out_p.view(np.float64)
     kinv = kin.view(np.float64)
@@ -370,10 +391,10 @@ def integrate_moving_mass(
     def run(ib: int) -> int:
         cols = np.array(sorted(blocks[ib], key=lambda s: (st[s], s)), dtype=np.int64)
         return kern.run_block(cols, np.ascontiguousarray(st[cols]), nb, dt, beta, gamma, V,
-                              implicit, crossover, rp, ci, cv, kv, ut, rdiag,
+                              implicit, crossover, rp, ci, cv, kv, lf, lb, rdiag,
                               fd, fv, forcing is not None, Qv, has_q, has_point,
                               mk, wid, D, Nn, Nx, Nxx, R, Av, Au, capinv, nu, uc, umap, Gc,
-                              pdofs, pwts, pk, out_pv, bool(kinematics), kinv,
+                              pdofs, pwts, pk, record_from, out_pv, bool(kinematics), kinv,
                               iw, idofs, ipart[ib])
 
     if len(blocks) == 1:
@@ -395,4 +416,4 @@ def integrate_moving_mass(
             icwt += p
     return {"probes": {nm: out_p[i] for i, nm in enumerate(pnames)},
             "kin": kin if kinematics else None, "icwt": icwt, "icwt_dofs": idofs,
-            "start": st, "S": int(S), "nb": int(nb)}
+            "names": pnames, "start": st, "S": int(S), "nb": int(nb), "bandwidth": int(bw)}
