@@ -37,6 +37,7 @@ References
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import math
@@ -86,6 +87,8 @@ def _jsonable(x: Any) -> Any:
         return _jsonable(x.tolist())
     if isinstance(x, np.generic):
         return x.item()
+    if dataclasses.is_dataclass(x) and not isinstance(x, type):
+        return {"__type__": type(x).__name__, **_jsonable(dataclasses.asdict(x))}
     if isinstance(x, float) and not math.isfinite(x):
         return repr(x)
     if x is None or isinstance(x, (bool, int, float, str)):
@@ -177,7 +180,7 @@ def _run_speed(params: Params, speed_kmh: float, method: str, loads: str,
     written there and only its ``info`` is returned."""
     r = simulate(params, speed_kmh, method, loads, irregularity, seed, **options)
     sig = r.signals if keep is None else {k: v for k, v in r.signals.items() if k in keep}
-    res = Result(r.t, sig, r.info)
+    res = dataclasses.replace(r, signals=sig)  # keeps any other field of the Result
     if path is None:
         return res
     _write_atomic(Path(path), res, key or "")
