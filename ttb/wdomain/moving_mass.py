@@ -60,7 +60,11 @@ from scipy.linalg import cho_solve_banded, cholesky_banded
 from ttb.errors import InstabilityError
 from ttb.track_bridge import to_banded
 
-__all__ = ["integrate_moving_mass"]
+__all__ = ["integrate_moving_mass", "benchmark"]
+
+# Distinct contact DOFs below which the Woodbury correction uses the columns of S0^-1
+# (cost n_c n per column) rather than a second banded solve (cost ~4 b n); None: 2 b.
+_CROSSOVER: int | None = None
 
 
 def _int_array(x: Any, name: str, ndim: int) -> NDArray[np.int64]:
@@ -386,7 +390,7 @@ def integrate_moving_mass(
         load[b] += work[s]
     blocks = [b for b in blocks if b]
     ipart = [np.zeros((3, idofs.size, nb)) for _ in blocks]
-    crossover = 2 * bw
+    crossover = 2 * bw if _CROSSOVER is None else int(_CROSSOVER)
 
     def run(ib: int) -> int:
         cols = np.array(sorted(blocks[ib], key=lambda s: (st[s], s)), dtype=np.int64)
@@ -417,3 +421,57 @@ def integrate_moving_mass(
     return {"probes": {nm: out_p[i] for i, nm in enumerate(pnames)},
             "kin": kin if kinematics else None, "icwt": icwt, "icwt_dofs": idofs,
             "names": pnames, "start": st, "S": int(S), "nb": int(nb), "bandwidth": int(bw)}
+
+
+def benchmark(S: int = 100, nb: int = 10000, speed_kmh: float = 350.0,
+              workers: tuple[int, ...] = (1, 2), kinematics: bool = False, repeat: int = 3,
+              seed: int = 0) -> dict[str, float]:
+    """Time :func:`integrate_moving_mass` on the as-published model (n = 228, 32 wheels).
+
+    ``S`` complex columns of random point forces over ``nb`` steps (the crossing's record
+    preceded by a lead-in), the model's probes, a streamed ICWT at the probe DOFs; median of
+    ``repeat`` runs per setting (after one warm-up), also with ``m_w = 0`` (the LTI part
+    alone). Prints a table and returns ``{setting: seconds}``.
+    """
+    import time
+
+    from ttb.simulate import build_problem
+    from ttb.studies import as_published_parameters
+
+    prob, _ = build_problem(as_published_parameters(), speed_kmh, "interaction", True, seed)
+    n_lead = max(0, nb - prob.t.size)
+    b = prob.dt * (np.arange(nb) - n_lead)
+    it = prob.rail_interpolation(prob.x_w[:, :1] + prob.speed * b[None, :])
+    rng = np.random.default_rng(seed)
+    Q = rng.standard_normal((prob.n_w, S, nb)) + 1j * rng.standard_normal((prob.n_w, S, nb))
+    w = rng.standard_normal(S) + 0j
+    idofs = np.unique(np.concatenate([d for d, _ in prob.probes.values()]))
+    pt = (it.dofs, it.N, it.N_x, it.N_xx)
+
+    def run(mw: float, wk: int) -> None:
+        integrate_moving_mass(prob.M, prob.C, prob.K, prob.dt, prob.beta, prob.gamma,
+                              point=pt, point_forces=Q, probes=prob.probes,
+                              kinematics=kinematics, icwt_weights=w, icwt_dofs=idofs, m_w=mw,
+                              V=prob.speed, workers=wk)
+
+    res: dict[str, float] = {}
+    run(prob.m_w, 1)  # compile / load the cache
+    for mw in (prob.m_w, 0.0):
+        for wk in workers:
+            ts = []
+            for _ in range(repeat):
+                t0 = time.perf_counter()
+                run(mw, wk)
+                ts.append(time.perf_counter() - t0)
+            res[f"m_w={mw:g} workers={wk}"] = float(np.median(ts))
+    base = res[f"m_w={prob.m_w:g} workers={workers[0]}"]
+    print(f"integrate_moving_mass: n={prob.n_tb}, n_w={prob.n_w}, S={S}, nb={nb}, "
+          f"wheels on the rail at {int(it.on_rail.any(axis=0).sum())} steps, "
+          f"kinematics={kinematics}")
+    for k, v in res.items():
+        print(f"  {k:24s} {v:8.3f} s   ratio {v / base:5.2f}")
+    return res
+
+
+if __name__ == "__main__":  # python -m ttb.wdomain.moving_mass
+    benchmark()
