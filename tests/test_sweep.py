@@ -168,6 +168,14 @@ def test_cache_file_content_and_missing_signal_recomputed(tmp_path, counter):
     counter.clear()
     s = ttb.sweep(P, SPEEDS[:1], jobs=1, cache_dir=tmp_path, keep=["car1_acc"], t_end=T_END)
     assert counter == SPEEDS[:1] and s.result(0).names == ("car1_acc",)
+    counter.clear()  # a file written with a subset does not serve keep="all"
+    s = ttb.sweep(P, SPEEDS[:1], jobs=1, cache_dir=tmp_path, keep="all", t_end=T_END)
+    assert counter == SPEEDS[:1] and "wheel_rail_force" in s.result(0).names
+    counter.clear()
+    s = ttb.sweep(P, SPEEDS[:1], jobs=1, cache_dir=tmp_path, keep="all", t_end=T_END)
+    assert counter == [] and "wheel_rail_force" in s.result(0).names
+    s = ttb.sweep(P, SPEEDS[:1], jobs=1, cache_dir=tmp_path, keep=["car1_acc"], t_end=T_END)
+    assert counter == [] and s.result(0).names == ("car1_acc",)
 
 
 def test_progress_bar_runs(capsys):

@@ -132,10 +132,11 @@ def _cache_path(cache_dir: Path, speed_kmh: float, key: str) -> Path:
     return cache_dir / f"v{speed_kmh:09.4f}kmh-{key[:40]}.npz"
 
 
-def _write_atomic(path: Path, result: Result, key: str) -> None:
+def _write_atomic(path: Path, result: Result, key: str, keep: tuple[str, ...] | None) -> None:
     arrays = {f"signal.{k}": np.asarray(v) for k, v in result.signals.items()}
     info = dict(result.info)
     info["cache_key"] = key
+    info["cache_keep"] = "all" if keep is None else list(keep)
     meta = json.dumps(_jsonable(info))
     fd, tmp = tempfile.mkstemp(prefix=path.stem + ".", suffix=".tmp", dir=path.parent)
     try:
@@ -160,6 +161,7 @@ def _read(path: Path, names: Iterable[str] | None = None) -> Result:
         signals = {k: z[f"signal.{k}"] for k in want}
         t = z["t"]
     info.pop("cache_key", None)
+    info.pop("cache_keep", None)
     return Result(t, signals, info)
 
 
@@ -183,7 +185,7 @@ def _run_speed(params: Params, speed_kmh: float, method: str, loads: str,
     res = dataclasses.replace(r, signals=sig)  # keeps any other field of the Result
     if path is None:
         return res
-    _write_atomic(Path(path), res, key or "")
+    _write_atomic(Path(path), res, key or "", keep)
     return {k: v for k, v in r.info.items() if k != "states"}
 
 
@@ -459,11 +461,14 @@ def sweep(
                                 **options)
             paths[i] = _cache_path(cdir, float(v), keys[i])  # type: ignore[arg-type]
             names = _cached_names(paths[i])  # type: ignore[arg-type]
-            if names is not None and (kept is None or set(kept) <= names):
+            if names is not None:
                 with np.load(paths[i], allow_pickle=False) as z:  # type: ignore[arg-type]
                     info_i = json.loads(str(z["info"][()]))
-                if info_i.get("cache_key") == keys[i]:
+                held = (info_i.get("cache_keep") == "all" if kept is None
+                        else set(kept) <= names)
+                if held and info_i.get("cache_key") == keys[i]:
                     info_i.pop("cache_key", None)
+                    info_i.pop("cache_keep", None)
                     infos[i] = info_i
                     continue
         todo.append(i)
