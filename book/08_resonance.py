@@ -358,6 +358,10 @@ sp, ep = curve("published")
 print(f"as published, total: maximum at {sp[np.argmax(ep)]:g} km/h; V / l_re = f2 at "
       f"{3.6 * f2 * P_PUB.track.l_re:.1f} km/h; E(320)/E(585) = "
       f"{at(sp, ep, 320.0) / at(sp, ep, 585.0):.2f}")
+ss, es = curve("recommended_smooth")
+_, els = curve("recommended_smooth", "below")
+print(f"smooth rail, converged: maximum at {ss[np.argmax(es)]:g} km/h; smallest share below "
+      f"15 Hz from 550 km/h up {np.min((els / es)[ss >= 550.0]):.3f}")
 l_s = P_REC.track.l_s
 print(f"converged, total: secondary maximum at 130 km/h, where the sleeper-passing frequency "
       f"V / l_s = {130 / 3.6 / l_s:.1f} Hz (l_s = {l_s:g} m)")
@@ -371,8 +375,9 @@ print(f"below 15 Hz, as published vs converged: largest relative difference "
 # What the variants say:
 #
 # * **Below 15 Hz every variant tells the same story**: maximum at 590 km/h (the grid point
-#   next to $V_1$), a local peak at 195 km/h, almost nothing at 292.5 km/h, and the mesh makes
-#   no visible difference there. This is the resonance of Section 3.2, and it is robust.
+#   next to $V_1$), a local peak at 195 km/h, almost nothing at 292.5 km/h; the two meshes
+#   agree within 7.5 % wherever the energy exceeds 5 % of its maximum. This is the resonance
+#   of Section 3.2, and it is robust.
 # * **As published** (3.2 m rail elements), the *total* energy peaks at 310 km/h: the rail's
 #   element-passing frequency $V / l_{re}$ meets the second bridge mode (26.0 Hz) at
 #   299.9 km/h, a discretisation artefact that the solution chapter's mesh study removes; the
@@ -385,6 +390,9 @@ print(f"below 15 Hz, as published vs converged: largest relative difference "
 # * **Without the wheelset inertia** the energy above 15 Hz disappears and the *total* shows
 #   the paper's pattern (maximum at 590 km/h, local peak at 195 km/h, little at 292.5 km/h),
 #   on either mesh.
+# * **On a smooth rail** (converged, wheelset inertia kept) the total shows the same pattern,
+#   with at least 98.7 % of the energy below 15 Hz from 550 km/h up: the content above 15 Hz
+#   needs both the irregularity and the wheelset inertia.
 #
 # Which does the physics support? The converged mesh **with** the wheelset inertia: a
 # 2000 kg wheelset that follows an irregular rail does exert its inertia force on it, and the
