@@ -212,6 +212,7 @@ def test_live_explorer_follows_its_controls(cache):
     speed.value = 585.0  # the observer redraws
     assert "585 km/h" in box.children[1].value
     assert box.update().speed_kmh == 585.0
+    assert box.children[2].value[:8] == b"\x89PNG\r\n\x1a\n"  # the figure, as an Image widget
     assert f"peak {cache.get(585.0, PUB).peak_acc:.3f}" in box.figure.axes[0].get_title()
     assert variant.options == tuple(ex.VARIANTS)
     s = box.show(195.0, PUB)  # both controls, one redraw

@@ -654,7 +654,10 @@ def live_explorer(cache: ExplorerCache, initial_kmh: float = 350.0,
                                 description="V (km/h)", readout_format=".1f",
                                 continuous_update=False, layout=widgets.Layout(width="520px"))
     var = widgets.ToggleButtons(options=list(VARIANTS), value=variant, description="setting")
-    out = widgets.Output()
+    # An Image widget (not an Output widget with a display in it): its PNG is plain model
+    # state, saved with the notebook's widget state and drawn by the HTML manager offline, and
+    # notebook executors need no output capturing for it.
+    image = widgets.Image(format="png", layout=widgets.Layout(max_width="100%"))
     status = widgets.HTML()
     fig = Figure(figsize=(7.5, 5.2), layout="constrained")
     quiet = [False]
@@ -667,11 +670,7 @@ def live_explorer(cache: ExplorerCache, initial_kmh: float = 350.0,
         plot_state(s, fig)
         buf = io.BytesIO()  # one draw, straight to PNG (no inline-backend "tight" re-draw)
         fig.savefig(buf, format="png", dpi=dpi)
-        out.clear_output(wait=True)
-        with out:
-            from IPython.display import Image, display
-
-            display(Image(data=buf.getvalue(), format="png"))
+        image.value = buf.getvalue()
         status.value = (f"{'computed' if fresh else 'cached'}: {s.speed_kmh:g} km/h, "
                         f"{s.variant}; peak {s.peak_acc:.3f} m/s², largest |W| below 15 Hz at "
                         f"{s.peak_frequency:.2f} Hz")
@@ -689,7 +688,7 @@ def live_explorer(cache: ExplorerCache, initial_kmh: float = 350.0,
 
     speed.observe(update, names="value")
     var.observe(update, names="value")
-    box = widgets.VBox([widgets.HBox([speed, var]), status, out])
+    box = widgets.VBox([widgets.HBox([speed, var]), status, image])
     box.update = update  # type: ignore[attr-defined]
     box.show = show  # type: ignore[attr-defined]
     box.controls = (speed, var)  # type: ignore[attr-defined]
