@@ -257,3 +257,10 @@ from ttb.sweep import Sweep, sweep  # noqa: E402
 __all__ += ["Band", "Sweep", "cancellation_speeds", "classify_bands", "resonance_speeds",
             "sweep"]
 # --- end sweep / resonance ---
+
+# --- verification ---
+from ttb import verification  # noqa: E402
+from ttb.verification import ErrorTable, compare, eq10_error_map, fig5  # noqa: E402
+
+__all__ += ["verification", "ErrorTable", "compare", "eq10_error_map", "fig5"]
+# --- end verification ---

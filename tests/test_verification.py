@@ -1,0 +1,123 @@
+"""ttb.verification: error tables, Fig. 5, Eq. 10 error maps; headline numbers of chapter 07."""
+
+import json
+
+import matplotlib
+import numpy as np
+import pytest
+
+import ttb
+from ttb import verification as vf
+from ttb.simulate import Result
+
+matplotlib.use("Agg")
+
+
+def _result(t, **signals):
+    return Result(np.asarray(t, float), {k: np.asarray(v, float) for k, v in signals.items()},
+                  {"method": "test"})
+
+
+def test_signal_errors_closed_forms():
+    t = np.linspace(0, 1, 1001)
+    ref = np.sin(2 * np.pi * 5 * t)
+    row = vf.signal_errors(1.02 * ref, ref, "x")
+    assert row.rel_l2 == pytest.approx(0.02, rel=1e-12)
+    assert row.peak_error == pytest.approx(0.02, rel=1e-12)
+    assert row.max_error == pytest.approx(0.02, rel=1e-12)
+    assert row.correlation == pytest.approx(1.0, abs=1e-12)
+    # a quarter-period shift of a sinusoid: uncorrelated, rel L2 = sqrt(2), same peak
+    row = vf.signal_errors(np.cos(2 * np.pi * 5 * t), ref)
+    assert abs(row.correlation) < 1e-2
+    assert row.rel_l2 == pytest.approx(np.sqrt(2), rel=1e-2)
+    assert abs(row.peak_error) < 1e-3
+    with pytest.raises(ValueError, match="identically zero"):
+        vf.signal_errors(ref, 0 * ref)
+    with pytest.raises(ValueError, match="shapes"):
+        vf.signal_errors(ref[:10], ref)
+
+
+def test_compare_table_offsets_window_and_errors():
+    t = np.arange(200) * 1e-2
+    a = np.sin(t)
+    ref = _result(t, acc=a, force=1e5 + a)
+    oth = _result(t, acc=1.1 * a, force=1e5 + 1.1 * a)
+    tab = vf.compare(ref, oth, ["acc", "force"], offsets={"force": 1e5})
+    assert tab["acc"].rel_l2 == pytest.approx(0.1)
+    assert tab["force"].rel_l2 == pytest.approx(0.1)  # dynamic part compared
+    assert "| `acc` | 10 % |" in tab.to_markdown()
+    assert "acc" in str(tab)
+    assert set(tab.to_dict()) == {"acc", "force"}
+    w = vf.compare(ref, oth, "acc", window=(0.5, 1.0))
+    assert w["acc"].rel_l2 == pytest.approx(0.1)
+    with pytest.raises(ValueError, match="names: 'vel'"):
+        vf.compare(ref, oth, ["vel"])
+    with pytest.raises(ValueError, match="time grid"):
+        vf.compare(ref, _result(t[:-1], acc=a[:-1]), ["acc"])
+    with pytest.raises(ValueError, match="window"):
+        vf.compare(ref, oth, ["acc"], window=(1.0, 0.5))
+    with pytest.raises(KeyError):
+        tab["vel"]
+
+
+@pytest.fixture(scope="module")
+def short_mono():
+    """Monolithic solution, 350 km/h, the first 2.6 s (the leading bogie crosses mid-span)."""
+    p = ttb.as_published_parameters()
+    return p, ttb.simulate(p, 350.0, t_end=2.6, wheelset_inertia=False)
+
+
+def test_eq10_fails_for_the_dynamic_force_and_the_static_part_hides_it(short_mono):
+    """READING.md: N_d(x_j(t)) is a pulse of 2 l_re / V = 66 ms, not slowly varying next to the
+    wavelets, so Eq. 10 is O(1) wrong for the dynamic force at every scale; with the static
+    moving load transformed exactly (Eq. 33) the total looks right at the low frequencies,
+    where the static load dominates, and not at the high ones."""
+    p, m = short_mono
+    E = vf.eq10_error_map(m, p, wheels=(0, 1))
+    assert E.exact_dyn.shape == (E.freqs.size, m.t.size)
+    for band in ((2, 5), (5, 15), (15, 40), (40, 100)):
+        assert E.band_error(*band, "dyn") > 0.5
+    assert E.band_error(2, 15, "tot") < 0.1
+    assert E.band_error(40, 100, "tot") > 3 * E.band_error(2, 15, "tot")
+    with pytest.raises(ValueError, match="wheels"):
+        vf.eq10_error_map(m, p, wheels=(99,))
+    with pytest.raises(ValueError, match="part"):
+        E.error("x")
+
+
+def test_fig5_draws_given_results(short_mono):
+    p, m = short_mono
+    fig = vf.fig5(results={"monolithic": m, "cwt_exact": m}, speed_kmh=350.0)
+    axes = fig.axes
+    assert len(axes) == 2
+    assert len(axes[0].lines) == 2 and len(axes[1].lines) == 2
+    np.testing.assert_allclose(axes[1].lines[0].get_ydata(), m["bridge_midspan_acc"])
+    with pytest.raises(ValueError, match="results keys"):
+        vf.fig5(results={"other": m})
+    with pytest.raises(FileNotFoundError):
+        vf.fig5(curves="/nonexistent.npz", compute=False)
+
+
+@pytest.mark.skipif(not vf.DATA_PATH.exists(), reason="book/data/wdomain.json not generated")
+def test_07_headline_exact_coupling_within_2_percent():
+    """Chapter 07 headline (stored runs of scripts/run_wdomain.py): the exact wavelet-domain
+    coupling reproduces the monolithic bridge mid-span acceleration within 2 % (rel. L2) at
+    350 and 585 km/h; the paper's coupling (Eq. 10, no residual channel) misses the bridge's
+    quasi-static deflection below the bank."""
+    data = json.loads(vf.DATA_PATH.read_text())
+    for sk in ("350", "585"):
+        c = data["cases"][sk]
+        ex = c["cwt_exact_nowi"]
+        assert ex["status"] == "converged"
+        assert ex["errors"]["bridge_midspan_acc"]["rel_l2"] <= 0.02
+        assert ex["errors"]["bridge_midspan_acc"]["correlation"] > 0.999
+        pa = c["cwt_paper_nowi"]
+        if pa["status"] == "converged":
+            assert pa["errors"]["bridge_midspan_disp"]["rel_l2"] > 0.5
+        assert c["time_iteration"]["convergent"]["status"] == "converged"
+
+
+def test_make_figure_5_uses_stored_curves_or_results(short_mono):
+    p, m = short_mono
+    fig = ttb.make_figure(5, p, results={"monolithic": m})
+    assert len(fig.axes) == 2

@@ -1,0 +1,481 @@
+"""Verification of the wavelet-domain solution against direct integration (Section 3.1, Fig. 5).
+
+Three tools:
+
+:func:`compare`
+    Relative L2 error, peak error and correlation of named signals of one :class:`ttb.Result`
+    against a reference (the monolithic time-domain solution): an :class:`ErrorTable` with
+    ``to_markdown()``.
+:func:`fig5`
+    Figure 5 of [1]: car-body and bridge mid-span vertical acceleration by CWT-ICWT against the
+    time-domain solution. Called as ``fig5(params, **kwargs)`` by :func:`ttb.make_figure`; it
+    draws given results, or the stored curves of ``book/data/wdomain_curves.npz``, or computes.
+:func:`eq10_error_map`
+    Maps (scale x time) of the error of the approximation property Eq. (10) for the wheel-rail
+    force projected onto a rail DOF, ``W[N_d(x_j(t)) P_j(t)]`` against
+    ``N_d(x_j(b)) W[P_j](a, b)`` -- for the dynamic force and for the total force with the
+    static part transformed exactly (Eq. 33).
+
+References
+----------
+.. [1] Wu, Z.; Zhang, N.; Yao, J.; Poliakov, V. Appl. Sci. 2022, 12, 5929.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["ErrorRow", "ErrorTable", "compare", "signal_errors", "fig5", "Eq10Map",
+           "eq10_error_map", "CURVES_PATH", "DATA_PATH", "FIG5_SIGNALS"]
+
+#: Stored results of ``scripts/run_wdomain.py``.
+DATA_PATH = Path(__file__).resolve().parents[1] / "book" / "data" / "wdomain.json"
+#: Fig. 5 curves written next to it.
+CURVES_PATH = DATA_PATH.with_name("wdomain_curves.npz")
+#: The two panels of Fig. 5: (signal, label).
+FIG5_SIGNALS = (("car1_acc", "car body vertical acceleration"),
+                ("bridge_midspan_acc", "bridge mid-span vertical acceleration"))
+
+
+# ------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ErrorRow:
+    """Errors of one signal against its reference.
+
+    Attributes
+    ----------
+    name : str
+    rel_l2 : float
+        ``||x - x_ref||_2 / ||x_ref||_2``.
+    peak_error : float
+        ``(max|x| - max|x_ref|) / max|x_ref|`` (signed: > 0 overestimates the peak).
+    max_error : float
+        ``max|x - x_ref| / max|x_ref|``.
+    correlation : float
+        Pearson correlation coefficient of ``x`` and ``x_ref``.
+    """
+
+    name: str
+    rel_l2: float
+    peak_error: float
+    max_error: float
+    correlation: float
+
+
+@dataclass(frozen=True)
+class ErrorTable:
+    """Rows of :class:`ErrorRow`, with a label (e.g. the method) and plain-text renderers."""
+
+    label: str
+    rows: tuple[ErrorRow, ...]
+
+    def __getitem__(self, name: str) -> ErrorRow:
+        for r in self.rows:
+            if r.name == name:
+                return r
+        raise KeyError(f"{name!r}; rows: {', '.join(r.name for r in self.rows)}")
+
+    def to_dict(self) -> dict[str, dict[str, float]]:
+        return {r.name: {"rel_l2": r.rel_l2, "peak_error": r.peak_error,
+                         "max_error": r.max_error, "correlation": r.correlation}
+                for r in self.rows}
+
+    def to_markdown(self) -> str:
+        """Markdown table: relative L2 and max error in %, signed peak error in %, correlation."""
+        head = (f"| signal ({self.label}) | relative L2 | peak error | max error / peak | "
+                "correlation |\n|---|---|---|---|---|\n")
+        body = "\n".join(f"| `{r.name}` | {_pct(r.rel_l2)} | {_pct(r.peak_error, True)} | "
+                         f"{_pct(r.max_error)} | {r.correlation:.6f} |" for r in self.rows)
+        return head + body
+
+    def __str__(self) -> str:
+        lines = [f"{self.label}: {'signal':22s} {'rel L2':>10s} {'peak':>10s} {'max':>10s} "
+                 f"{'corr':>9s}"]
+        for r in self.rows:
+            lines.append(f"{'':{len(self.label) + 2}s}{r.name:22s} {r.rel_l2:10.3e} "
+                         f"{r.peak_error:+10.3e} {r.max_error:10.3e} {r.correlation:9.6f}")
+        return "\n".join(lines)
+
+
+def _pct(x: float, signed: bool = False) -> str:
+    v = 100.0 * x
+    s = "+" if signed else ""
+    if abs(v) < 1e-3:
+        return f"{v:{s}.1e} %"
+    return f"{v:{s}.3g} %"
+
+
+def signal_errors(x: NDArray, ref: NDArray, name: str = "signal") -> ErrorRow:
+    """:class:`ErrorRow` of ``x`` against ``ref`` (arrays of equal shape, flattened)."""
+    x = np.asarray(x, dtype=float).ravel()
+    ref = np.asarray(ref, dtype=float).ravel()
+    if x.shape != ref.shape or x.size < 2:
+        raise ValueError(f"signal {name!r}: shapes {x.shape} and {ref.shape} must be equal "
+                         "with at least 2 samples")
+    nr = float(np.linalg.norm(ref))
+    pk = float(np.abs(ref).max())
+    if nr == 0.0:
+        raise ValueError(f"signal {name!r}: the reference is identically zero")
+    xc, rc = x - x.mean(), ref - ref.mean()
+    den = float(np.linalg.norm(xc) * np.linalg.norm(rc))
+    corr = float(xc @ rc / den) if den > 0 else math.nan
+    return ErrorRow(name, float(np.linalg.norm(x - ref) / nr), float(np.abs(x).max() / pk - 1),
+                    float(np.abs(x - ref).max() / pk), corr)
+
+
+def compare(reference, other, names: Sequence[str] = ("bridge_midspan_acc", "car1_acc"),
+            *, label: str | None = None, offsets: Mapping[str, float] | None = None,
+            window: tuple[float, float] | None = None) -> ErrorTable:
+    """Errors of named signals of ``other`` against ``reference`` (two :class:`ttb.Result`).
+
+    Parameters
+    ----------
+    reference, other : Result
+        Same time grid (e.g. the monolithic solution and a CWT-ICWT one).
+    names : sequence of str
+        Signals to compare (2-D signals such as ``wheel_rail_force`` are flattened).
+    label : str, optional
+        Table label (default ``other.info["method"]`` with its coupling).
+    offsets : dict name -> float, optional
+        Constant subtracted from both before comparing (e.g. the static wheel load, so that
+        ``wheel_rail_force`` is compared by its dynamic part).
+    window : (t0, t1), optional
+        Compare only ``t0 <= t <= t1`` (s).
+
+    Returns
+    -------
+    ErrorTable
+    """
+    t_r, t_o = np.asarray(reference.t), np.asarray(other.t)
+    if t_r.shape != t_o.shape or not np.allclose(t_r, t_o, rtol=0, atol=1e-9):
+        raise ValueError(f"reference and other must share the time grid (sizes {t_r.size} and "
+                         f"{t_o.size})")
+    if isinstance(names, str):
+        names = (names,)
+    for n in names:
+        for res, who in ((reference, "reference"), (other, "other")):
+            if n not in res.signals:
+                raise ValueError(f"names: {n!r} is not a signal of {who}; available: "
+                                 f"{', '.join(res.names)}")
+    sel = slice(None)
+    if window is not None:
+        t0, t1 = (float(v) for v in window)
+        if not t0 < t1:
+            raise ValueError(f"window={window!r} must satisfy t0 < t1 (s)")
+        sel = (t_r >= t0) & (t_r <= t1)
+        if sel.sum() < 2:
+            raise ValueError(f"window={window!r} holds fewer than 2 samples")
+    off = dict(offsets or {})
+    rows = tuple(signal_errors(np.asarray(other[n])[..., sel] - off.get(n, 0.0),
+                               np.asarray(reference[n])[..., sel] - off.get(n, 0.0), n)
+                 for n in names)
+    if label is None:
+        info = getattr(other, "info", {}) or {}
+        label = str(info.get("method", "other"))
+        if "coupling" in info:
+            label += f" {info['coupling']}"
+    return ErrorTable(label, rows)
+
+
+# ------------------------------------------------------------------------------------------
+def _load_curves(path: Path, speed_kmh: float, variant: str) -> dict[str, Any] | None:
+    if not path.exists():
+        return None
+    with np.load(path) as z:
+        key = f"{variant}_{speed_kmh:g}"
+        if f"{key}_t" not in z.files:
+            return None
+        out = {"t": z[f"{key}_t"].astype(float)}
+        for f in z.files:
+            if f.startswith(key + "__"):
+                meth, sig = f[len(key) + 2:].split("__")
+                out.setdefault(meth, {})[sig] = z[f].astype(float)
+    return out
+
+
+def _compute_curves(params, speed_kmh: float, wheelset_inertia: bool,
+                    cwt_options: Mapping[str, Any]) -> dict[str, Any]:
+    from ttb.errors import ConvergenceError
+    from ttb.simulate import simulate
+    from ttb.studies import as_published_parameters
+
+    p = as_published_parameters() if params is None else params
+    mono = simulate(p, speed_kmh, wheelset_inertia=wheelset_inertia)
+    out: dict[str, Any] = {"t": mono.t, "monolithic": {s: mono[s] for s, _ in FIG5_SIGNALS}}
+    for coupling in ("exact", "paper"):
+        opts = {"inertia": "lagged" if not wheelset_inertia else "implicit",
+                "freq_range": (2.0, 100.0), "voices_per_octave": 6, "tol": 1e-5}
+        opts.update(cwt_options)
+        try:
+            r = simulate(p, speed_kmh, method="cwt", coupling=coupling,
+                         wheelset_inertia=wheelset_inertia, **opts)
+        except ConvergenceError:
+            continue
+        out[f"cwt_{coupling}"] = {s: r[s] for s, _ in FIG5_SIGNALS}
+    return out
+
+
+def fig5(params=None, *, results: Mapping[str, Any] | None = None, speed_kmh: float = 350.0,
+         wheelset_inertia: bool = False, curves: str | Path | None = None, compute: bool = True,
+         window: tuple[float, float] | None = None, cwt_options: Mapping[str, Any] | None = None,
+         fig=None):
+    """Figure 5 of [1]: CWT-ICWT (both couplings) against the time-domain solution.
+
+    Panels (a) car-body vertical acceleration (first car), (b) bridge mid-span vertical
+    acceleration; monolithic time-domain integration (black), CWT-ICWT with the exact coupling
+    (blue dashed) and with the paper's coupling Eqs. 30-33 (red dotted).
+
+    Parameters
+    ----------
+    params : Params, optional
+        Only used when computing (default :func:`ttb.studies.as_published_parameters`).
+    results : dict label -> Result, optional
+        Draw these (keys ``"monolithic"``, ``"cwt_exact"``, ``"cwt_paper"``; any subset).
+    speed_kmh : float
+        Speed of the stored curves or of the computation (350 or 585 are stored).
+    wheelset_inertia : bool
+        Which stored variant (default False: the variant every wavelet-domain form converges
+        for without the moving-mass kernel).
+    curves : path, optional
+        ``.npz`` of ``scripts/run_wdomain.py`` (default :data:`CURVES_PATH`).
+    compute : bool
+        Compute when neither results nor stored curves are available (several minutes).
+    window : (t0, t1), optional
+        Time axis limits (s); default: the train on the modelled track.
+    cwt_options : dict, optional
+        Options of the computed wavelet-domain runs (``simulate(method="cwt", ...)``).
+    fig : matplotlib Figure, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    if not (isinstance(speed_kmh, (int, float)) and 0 < speed_kmh <= 1000):
+        raise ValueError(f"speed_kmh={speed_kmh!r} must be a number in (0, 1000] km/h")
+    variant = "wi" if wheelset_inertia else "nowi"
+    if results is not None:
+        bad = set(results) - {"monolithic", "cwt_exact", "cwt_paper"}
+        if bad:
+            raise ValueError(f"results keys {sorted(bad)} not in 'monolithic', 'cwt_exact', "
+                             "'cwt_paper'")
+        first = next(iter(results.values()))
+        data: dict[str, Any] = {"t": np.asarray(first.t)}
+        for k, r in results.items():
+            data[k] = {s: np.asarray(r[s]) for s, _ in FIG5_SIGNALS}
+    else:
+        data = _load_curves(Path(curves) if curves is not None else CURVES_PATH,
+                            float(speed_kmh), variant)
+        if data is None:
+            if not compute:
+                raise FileNotFoundError(f"no stored Fig. 5 curves for {speed_kmh:g} km/h "
+                                        f"({variant}); run scripts/run_wdomain.py or pass "
+                                        "compute=True")
+            data = _compute_curves(params, float(speed_kmh), wheelset_inertia,
+                                   dict(cwt_options or {}))
+    t = data["t"]
+    if fig is None:
+        fig = plt.figure(figsize=(8.0, 6.0))
+    axes = fig.subplots(2, 1, sharex=True)
+    styles = {"monolithic": ("k", "-", 1.4, "time-domain integration (monolithic)"),
+              "cwt_exact": ("tab:blue", "--", 1.1, "CWT-ICWT, exact coupling"),
+              "cwt_paper": ("tab:red", ":", 1.3, "CWT-ICWT, paper's coupling (Eqs. 30-33)")}
+    for ax, (sig, lab), letter in zip(axes, FIG5_SIGNALS, "ab", strict=True):
+        for k, (c, ls, lw, name) in styles.items():
+            if k in data and sig in data[k]:
+                ax.plot(t, data[k][sig], color=c, ls=ls, lw=lw, label=name)
+        ax.set_ylabel(r"acceleration (m/s$^2$)")
+        ax.set_title(f"({letter}) {lab}", loc="left", fontsize=10)
+        ax.grid(alpha=0.3)
+    if window is None and "monolithic" in data:
+        a = np.abs(data["monolithic"]["bridge_midspan_acc"])
+        on = np.nonzero(a > 0.02 * a.max())[0]
+        if on.size:
+            pad = 0.1 * (t[on[-1]] - t[on[0]])
+            window = (max(t[0], t[on[0]] - pad), min(t[-1], t[on[-1]] + pad))
+    if window is not None:
+        axes[-1].set_xlim(*window)
+    axes[-1].set_xlabel("time $t$ (s)")
+    axes[0].legend(fontsize=8, loc="upper right")
+    fig.suptitle(f"Figure 5: CWT-ICWT against direct integration, {speed_kmh:g} km/h")
+    fig.tight_layout()
+    return fig
+
+
+# ------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Eq10Map:
+    """Error maps of the approximation Eq. (10) for projected wheel forces.
+
+    Attributes
+    ----------
+    t : (nt,) time (s) of the record; freqs : (S,) Hz (descending); scales : (S,) s.
+    wheels : (n_w,) wheel indices; dof : int (the rail DOF, global track numbering).
+    exact_dyn, approx_dyn : (S, nt) complex
+        ``W[N_d(x_j(t)) P_j(t)]`` and ``N_d(x_j(b)) W[P_j](a, b)`` summed over the wheels,
+        ``P_j`` the dynamic wheel force (total minus static load).
+    exact_tot, approx_tot : (S, nt) complex
+        The same with the total force; the static part ``W[N_d W]`` transformed exactly
+        (Eq. 33) in the approximation.
+    rel_dyn, rel_tot : (S,) float
+        Per-scale relative L2 error ``||exact - approx|| / ||exact||`` over the record.
+    """
+
+    t: NDArray
+    freqs: NDArray
+    scales: NDArray
+    wheels: NDArray
+    dof: int
+    exact_dyn: NDArray
+    approx_dyn: NDArray
+    exact_tot: NDArray
+    approx_tot: NDArray
+    rel_dyn: NDArray = field(repr=False)
+    rel_tot: NDArray = field(repr=False)
+
+    def error(self, part: str = "dyn") -> NDArray:
+        """``|exact - approx| / max|exact|`` (S, nt) for ``part`` "dyn" or "tot"."""
+        if part not in ("dyn", "tot"):
+            raise ValueError(f"part={part!r} must be 'dyn' or 'tot'")
+        ex, ap = (self.exact_dyn, self.approx_dyn) if part == "dyn" else (self.exact_tot,
+                                                                          self.approx_tot)
+        return np.abs(ex - ap) / np.abs(ex).max()
+
+    def band_error(self, f_lo: float, f_hi: float, part: str = "dyn") -> float:
+        """Relative L2 error over the scales with ``f_lo <= f <= f_hi`` (whole record)."""
+        if part not in ("dyn", "tot"):
+            raise ValueError(f"part={part!r} must be 'dyn' or 'tot'")
+        m = (self.freqs >= f_lo) & (self.freqs <= f_hi)
+        if not m.any():
+            raise ValueError(f"band ({f_lo}, {f_hi}) Hz holds none of the map's frequencies")
+        ex, ap = (self.exact_dyn, self.approx_dyn) if part == "dyn" else (self.exact_tot,
+                                                                          self.approx_tot)
+        return float(np.linalg.norm(ex[m] - ap[m]) / np.linalg.norm(ex[m]))
+
+    def plot(self, fig=None, vmin: float = 1e-4):
+        """Three panels: |exact| total, error of the dynamic part, error of the total."""
+        import matplotlib.pyplot as plt
+        from matplotlib.colors import LogNorm
+
+        if fig is None:
+            fig = plt.figure(figsize=(8.0, 7.5))
+        axes = fig.subplots(3, 1, sharex=True)
+        panels = ((np.abs(self.exact_tot) / np.abs(self.exact_tot).max(),
+                   r"$|W[N_d(x_j(t))\,F_j(t)]|$ / max (total force, exact)"),
+                  (self.error("dyn"), r"Eq. 10 error, dynamic force: "
+                   r"$|W[N_d P_j] - N_d(x_j(b)) W[P_j]|$ / max$|W[N_d P_j]|$"),
+                  (self.error("tot"), "Eq. 10 error, total force (static part exact, Eq. 33)"))
+        for ax, (z, title) in zip(axes, panels, strict=True):
+            m = ax.pcolormesh(self.t, self.freqs, np.maximum(z, vmin),
+                              norm=LogNorm(vmin=vmin, vmax=1.0), shading="nearest",
+                              cmap="viridis", rasterized=True)
+            ax.set_yscale("log")
+            ax.set_ylabel("frequency (Hz)")
+            ax.set_title(title, fontsize=9, loc="left")
+            fig.colorbar(m, ax=ax, pad=0.01)
+        axes[-1].set_xlabel("time $b$ (s)")
+        fig.tight_layout()
+        return fig
+
+
+def eq10_error_map(result, params=None, *, wheels: Sequence[int] = (0, 1, 2, 3),
+                   node: str = "mid", freq_range: tuple[float, float] = (2.0, 100.0),
+                   voices_per_octave: int = 8, wavelet=None, lead_tol: float = 1e-3,
+                   window: tuple[float, float] | None = None) -> Eq10Map:
+    """Error of the approximation Eq. (10) for the wheel force projected onto a rail DOF.
+
+    The paper applies Eq. (10) to the moving-contact projection (Eqs. 31-33): the transform
+    of ``N_d(x_j(t)) P_j(t)`` -- the share of wheel ``j``'s force on rail DOF ``d`` -- is taken
+    as ``N_d(x_j(b)) W[P_j](a, b)``. Here both are computed, for the dynamic force ``P_j``
+    (total minus static wheel load ``W``) and for the total force (with ``W[N_d W]``
+    transformed exactly, as Eq. 33 does), summed over ``wheels``.
+
+    Parameters
+    ----------
+    result : Result
+        A solution with ``wheel_rail_force`` (e.g. the monolithic one); its ``info`` gives the
+        speed.
+    params : Params, optional
+        The parameters ``result`` was computed with (default
+        :func:`ttb.studies.as_published_parameters`).
+    wheels : sequence of int
+        Wheel indices (0 = leading wheel).
+    node : "mid" or float
+        The rail node: above bridge mid-span (vertical DOF), or the node nearest this abscissa
+        (m).
+    freq_range, voices_per_octave, wavelet : the scales (default the bump wavelet).
+    lead_tol : float
+        Envelope tolerance of the zero padding (:mod:`ttb.wdomain.padding`).
+    window : (t0, t1), optional
+        Keep only this part of the record in the maps (s).
+
+    Returns
+    -------
+    Eq10Map
+    """
+    from ttb.simulate import build_problem
+    from ttb.studies import as_published_parameters
+    from ttb.track_bridge import build_track_bridge
+    from ttb.wavelets import Bump
+    from ttb.wdomain.along_b import make_bank, transform
+    from ttb.wdomain.padding import lead_in_steps
+
+    p = as_published_parameters() if params is None else params
+    F = np.asarray(result["wheel_rail_force"], dtype=float)
+    n_w, nt = F.shape
+    wheels = np.atleast_1d(np.asarray(wheels, dtype=int))
+    if wheels.size == 0 or wheels.min() < 0 or wheels.max() >= n_w:
+        raise ValueError(f"wheels={wheels.tolist()!r} must be indices in [0, {n_w})")
+    speed = float(result.info.get("speed_kmh", 0.0))
+    if not speed > 0:
+        raise ValueError("result.info has no 'speed_kmh'")
+    dt = float(result.t[1] - result.t[0])
+    model = build_track_bridge(p)
+    x_node = model.x_mid if node == "mid" else float(node)
+    k = int(np.argmin(np.abs(model.rail_x - x_node)))
+    dof = int(model.rail_dofs[k, 0])
+    # wheel positions on the output grid (the problem's formula, x0 + V t - offset)
+    prob, _ = build_problem(p, speed, irregularity=False, t_end=float(result.t[-1]))
+    if prob.t.size != nt:
+        raise ValueError(f"result has {nt} samples, the problem {prob.t.size}: pass the "
+                         "params the result was computed with")
+    it = prob.rail_interpolation(prob.x_w[wheels])
+    Nd = np.where(it.dofs == dof, it.N, 0.0).sum(-1)  # (n_sel, nt)
+    W0 = float(prob.W[0])
+    P_dyn = F[wheels] - W0
+    wav = Bump() if wavelet is None else wavelet
+    bank = make_bank(1.0 / dt, freq_range, voices_per_octave=voices_per_octave, wavelet=wav,
+                     residual=False)
+    L = int(lead_in_steps(wav, bank.scales, dt, lead_tol).max())
+    # transforms with zero padding on both sides (linear convolution)
+    sig = np.concatenate([Nd * P_dyn, P_dyn, Nd * W0], axis=0)
+    Wx = transform(sig, bank, L, L)[..., L:]  # (3 n_sel, S, nt)
+    ns = wheels.size
+    W_NP, W_P, W_NW = Wx[:ns], Wx[ns:2 * ns], Wx[2 * ns:]
+    exact_dyn = W_NP.sum(0)
+    approx_dyn = (Nd[:, None, :] * W_P).sum(0)
+    static = W_NW.sum(0)
+    exact_tot = exact_dyn + static
+    approx_tot = approx_dyn + static
+    t = np.asarray(result.t, dtype=float)
+    if window is not None:
+        sel = (t >= window[0]) & (t <= window[1])
+        t, exact_dyn, approx_dyn, exact_tot, approx_tot = (
+            t[sel], exact_dyn[:, sel], approx_dyn[:, sel], exact_tot[:, sel],
+            approx_tot[:, sel])
+
+    def rel(ex, ap):
+        return np.linalg.norm(ex - ap, axis=-1) / np.maximum(np.linalg.norm(ex, axis=-1),
+                                                             1e-300)
+
+    return Eq10Map(t, bank.freqs.copy(), bank.scales.copy(), wheels, dof, exact_dyn,
+                   approx_dyn, exact_tot, approx_tot, rel(exact_dyn, approx_dyn),
+                   rel(exact_tot, approx_tot))
