@@ -47,6 +47,13 @@ dt = P.simulation.dt
 fs = 1.0 / dt
 rng = np.random.default_rng(2022)
 BUMP, MORLET = ttb.Bump(), ttb.Morlet()
+
+
+def bound(x, floor):
+    """Round-off-level numbers as a bound (their digits depend on the machine)."""
+    return f"< {floor:.0e}" if x < floor else f"{x:.1e}"
+
+
 print(f"setting: as published, l_re = {P.track.l_re:.2f} m, dt = {1e3 * dt:.1f} ms; "
       f"bump mu = {BUMP.mu:g}, sigma = {BUMP.sigma:g}")
 
@@ -97,9 +104,9 @@ shift = 37  # samples
 W_del = ttb.cwt(np.roll(x, shift), fs, **kw)
 e8 = np.abs(ttb.cwt_translate(Wx, shift * dt).coefs - W_del.coefs).max() / np.abs(
     W_del.coefs).max()
-print(f"Eq. 7 linearity:   max error / max|W| = {e7:.1e}")
-print(f"Eq. 8 translation: max error / max|W| = {e8:.1e}  (shift {shift} samples)")
-print(f"Eq. 9 derivative:  max error / max|W| = {e9:.1e}  (spectral d/db)")
+print(f"Eq. 7 linearity:   max error / max|W| {bound(e7, 1e-12)}")
+print(f"Eq. 8 translation: max error / max|W| {bound(e8, 1e-12)}  (shift {shift} samples)")
+print(f"Eq. 9 derivative:  max error / max|W| {bound(e9, 1e-12)}  (spectral d/db)")
 assert max(e7, e8, e9) < 1e-9
 
 # %% [markdown]
@@ -190,10 +197,10 @@ for name, wav, tol, lead in (("Morlet, lead-in (tol 1e-9)", MORLET, 1e-9, True),
     bank, L, err, rec, y_true = along_b_check(wav, tol, lead)
     checks[name] = (bank, err[: bank.n_scales])
     line = (f"{name:28s}: lead-in {1e3 * L * dt if lead else 0:7.1f} ms, "
-            f"max error / max|W| = {err.max():.1e}")
+            f"max error / max|W| {bound(err.max(), 1e-9)}")
     if rec is not None:
         line += (f"; ICWT (scales + residual) vs Newmark: "
-                 f"{np.abs(rec - y_true).max() / np.abs(y_true).max():.1e}")
+                 f"{bound(np.abs(rec - y_true).max() / np.abs(y_true).max(), 1e-9)}")
     print(line)
 assert checks["Morlet, lead-in (tol 1e-9)"][1].max() < 1e-8
 assert checks["bump, lead-in (tol 1e-3)"][1].max() < 1e-4
@@ -259,7 +266,8 @@ plt.show()
 # column: the high scales need only a few ms), the wheel positions and the moving contact are
 # extended to the lead-in with the same formula $x_j(b) = x_j(0) + Vb$, and the system is at
 # rest there. The error this leaves is of the order of the tolerance times the scale's share
-# ({numref}`fig-wd-lead-in-check`: about 1e-5 for the bump at 1e-3). For the train, whose
+# ({numref}`fig-wd-lead-in-check`: about 1e-6 here for the bump at 1e-3; about 1e-5 in the
+# coupled runs of the next chapter). For the train, whose
 # wheels already ride the irregularity at $t = 0$, the exact coupling holds the wheel
 # displacement at its initial value through the lead-in (the quasi-static start of the
 # time-domain solvers).
@@ -278,7 +286,11 @@ plt.show()
 # $R(\omega) = 1 - H(\omega)$: a real signal (everything below the lowest and above the highest
 # scale, and the ripple between scales) that is integrated along $b$ like a scale. The
 # inverse transform of the scales plus the residual column is the identity. The paper has no
-# such channel; its `coupling="paper"` form in `ttb` has none either.
+# such channel; its `coupling="paper"` form in `ttb` has none either. Inside the band the
+# discrete sum is not flat either: the bump is narrow in frequency, and at 6 voices per octave
+# (the setting of the next chapter's runs) $|H|$ ripples by about 20 % between the scales
+# ({numref}`fig-wd-residual`); the bridge acceleration, whose content lies inside the band,
+# still comes back 9 % wrong from the scales alone.
 
 # %%
 short = P.replace(vehicle=dataclasses.replace(P.vehicle, n_v=2),
@@ -297,12 +309,12 @@ for sig in ("bridge_midspan_disp", "bridge_midspan_acc", "car1_acc"):
     e_s = np.linalg.norm(rec_s - xs) / np.linalg.norm(xs)
     e_r = np.linalg.norm(rec_r - xs) / np.linalg.norm(xs)
     print(f"{sig:20s}: ICWT rel. L2 error, scales only {100 * e_s:6.2f} %; "
-          f"with the residual column {e_r:.1e}")
+          f"with the residual column {bound(e_r, 1e-12)}")
     if sig == "bridge_midspan_disp":
         e_disp = (e_s, e_r)
 assert e_disp[0] > 0.5 and e_disp[1] < 1e-9
 
-# %% tags=["hide-input"] mystnb={"figure": {"caption": "Transfer function H of the discrete ICWT of a 2-100 Hz bump bank with 6 voices per octave (one-sided, |H|), and the residual channel R = 1 - H that completes it: below 2 Hz, where the bridge's quasi-static deflection and the car-body bounce live, H is zero.", "name": "fig-wd-residual"}}
+# %% tags=["hide-input"] mystnb={"figure": {"caption": "Transfer function H of the discrete ICWT of a 2-100 Hz bump bank with 6 voices per octave (one-sided, |H|), and the residual channel R = 1 - H that completes it. Below 2 Hz, where the bridge's quasi-static deflection and the car-body bounce live, H is zero; inside the band the narrow bump (sigma = 0.6) sampled at 6 voices per octave leaves a ripple of about 20 % between the scales, which the residual column carries as well.", "name": "fig-wd-residual"}}
 from ttb.wdomain.along_b import _residual_filter  # noqa: E402
 
 n_fft = 2**16
@@ -433,7 +445,7 @@ for wav in (MORLET, BUMP):
                      / np.abs(Wj.coefs[:, inner]).max())
     print(f"{wav.name:6s}: wheel 4, d = {d_j:.2f} m, t_d = {1e3 * d_j / V:.3f} ms; Eq. 35 "
           f"max error / max|W| in [{inner.start * dt:.0f}, {inner.stop * dt:.1f}] s = "
-          f"{e35[wav.name]:.1e}")
+          f"{bound(e35[wav.name], 1e-9)}")
 assert e35["morlet"] < 1e-8 and e35["bump"] < 5e-3
 
 # %% [markdown]

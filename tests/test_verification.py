@@ -48,6 +48,8 @@ def test_compare_table_offsets_window_and_errors():
     assert "| `acc` | 10 % |" in tab.to_markdown()
     assert "acc" in str(tab)
     assert set(tab.to_dict()) == {"acc", "force"}
+    back = vf.ErrorTable.from_dict("x", tab.to_dict(), names=["force", "acc"])
+    assert back.rows[0] == tab["force"] and back["acc"] == tab["acc"]
     w = vf.compare(ref, oth, "acc", window=(0.5, 1.0))
     assert w["acc"].rel_l2 == pytest.approx(0.1)
     with pytest.raises(ValueError, match="names: 'vel'"):

@@ -82,6 +82,16 @@ class ErrorTable:
                 return r
         raise KeyError(f"{name!r}; rows: {', '.join(r.name for r in self.rows)}")
 
+    @classmethod
+    def from_dict(cls, label: str, rows: Mapping[str, Mapping[str, float]],
+                  names: Sequence[str] | None = None) -> ErrorTable:
+        """Inverse of :meth:`to_dict` (e.g. a table stored in ``book/data/wdomain.json``)."""
+        keys = list(rows) if names is None else [n for n in names if n in rows]
+        return cls(label, tuple(ErrorRow(n, float(rows[n]["rel_l2"]),
+                                         float(rows[n]["peak_error"]),
+                                         float(rows[n]["max_error"]),
+                                         float(rows[n]["correlation"])) for n in keys))
+
     def to_dict(self) -> dict[str, dict[str, float]]:
         return {r.name: {"rel_l2": r.rel_l2, "peak_error": r.peak_error,
                          "max_error": r.max_error, "correlation": r.correlation}
