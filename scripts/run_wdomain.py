@@ -13,7 +13,8 @@ the relative change of the wheel-rail force history. For each speed:
 
 - the monolithic time-domain solution with and without the wheelset inertia (references);
 - the time-domain intersystem iteration (``method="iteration"``), paper and convergent forms,
-  and the paper form stopped by the 10 % energy test (:func:`ttb.studies.iteration_study`);
+  and the paper form stopped by the 10 % energy test (:func:`ttb.studies.iteration_study`),
+  with and without the wheelset inertia;
 - the wavelet-domain iteration (``method="cwt"``): exact and paper couplings without the
   wheelset inertia (lagged = nothing to lag); with the inertia, the paper's lagged form under the
   10 % energy test and under the strict test (divergence caught: ``ConvergenceError``'s
@@ -135,10 +136,11 @@ def main() -> None:
                        "peak_bridge_acc": float(np.abs(m["bridge_midspan_acc"]).max()),
                        "peak_car1_acc": float(np.abs(m["car1_acc"]).max()),
                        "peak_bridge_disp": float(np.abs(m["bridge_midspan_disp"]).max())}
-        if (args.force or "time_iteration" not in dv) and (args.only is None
-                                                          or args.only in "time_iteration"):
-            print(f"{sk} km/h: time-domain iteration study", flush=True)
-            dv["time_iteration"] = st.iteration_study(p, v, max_iter=30, tol=1e-8)
+        for key, kw_t in (("time_iteration", {}),
+                          ("time_iteration_nowi", {"wheelset_inertia": False})):
+            if args.force or key not in dv:  # cheap: always completed
+                print(f"{sk} km/h: time-domain iteration study {kw_t}", flush=True)
+                dv[key] = st.iteration_study(p, v, max_iter=30, tol=1e-8, **kw_t)
         _save(data, curves)
     for key, (opts, ref_key) in CASES.items():
         if args.only is not None and args.only not in key:

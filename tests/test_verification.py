@@ -123,3 +123,22 @@ def test_make_figure_5_uses_stored_curves_or_results(short_mono):
     p, m = short_mono
     fig = ttb.make_figure(5, p, results={"monolithic": m})
     assert len(fig.axes) == 2
+
+
+def test_06_headline_residual_column_restores_the_quasi_static_deflection(short_mono):
+    """Chapter 06 headline: the ICWT of a 2-100 Hz bump bank (the paper's inverse, no low-pass
+    channel) loses the bridge's quasi-static deflection almost entirely; with the residual
+    column R = 1 - H the reconstruction is exact to round-off."""
+    from ttb.wdomain.along_b import make_bank, transform
+    from ttb.wdomain.padding import lead_in_steps
+
+    p, m = short_mono
+    x = m["bridge_midspan_disp"]
+    fs = 1.0 / p.simulation.dt
+    bank = make_bank(fs, (2.0, 100.0), voices_per_octave=6, residual=True)
+    L = int(lead_in_steps(bank.wavelet, bank.scales, 1.0 / fs, 1e-3).max())
+    W = transform(x[None], bank, L, L)[0][:, L:]
+    scales_only = np.real(bank.weights[:-1] @ W[:-1])
+    full = np.real(bank.weights @ W)
+    assert np.linalg.norm(scales_only - x) / np.linalg.norm(x) > 0.5
+    assert np.linalg.norm(full - x) / np.linalg.norm(x) < 1e-10

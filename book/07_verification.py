@@ -1,0 +1,329 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Verification: CWT-ICWT against direct integration
+#
+# Section 3.1 of {cite}`wu2022` checks its wavelet-domain solution by transforming back
+# (ICWT) the car-body and bridge mid-span accelerations at 350 km/h and comparing them with
+# "traditional time history integration" (Figure 5); it finds them "of significant
+# consistency". The paper shows the curves only. This chapter redraws Figure 5 with both
+# wavelet-domain couplings of the previous chapter against the monolithic time-domain
+# solution, at 350 and at the resonant 585 km/h, puts numbers on the agreement (relative L2
+# error, peak error, correlation), maps where the approximation Eq. 10 holds, compares the
+# iterations in the wavelet and the time domain, and discusses what the paper's claim rests on.
+#
+# The wavelet-domain runs take minutes (the bump's long lead-in, {numref}`fig-wd-envelope`),
+# so they are stored in `book/data/wdomain.json` and `book/data/wdomain_curves.npz` by
+# `scripts/run_wdomain.py`; this notebook recomputes the time-domain reference and the Eq. 10
+# maps live and checks them against the stored runs. Library module: `ttb.verification`.
+
+# %%
+import json
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+from IPython.display import Markdown, display
+
+import ttb
+from ttb import verification as vf
+
+P = ttb.as_published_parameters()
+DATA = json.loads((Path("data") / "wdomain.json").read_text())
+CURVES = Path("data") / "wdomain_curves.npz"
+cw = DATA["cwt_options"]
+print(f"wdomain.json: ttb {DATA['ttb_version']}, setting {DATA['setting']}, speeds "
+      f"{DATA['speeds_kmh']} km/h")
+print(f"wavelet-domain bank: bump, {cw['freq_range'][0]:g}-{cw['freq_range'][1]:g} Hz, "
+      f"{cw['voices_per_octave']} voices/octave, lead-in tolerance {cw['lead_tol']:g}, "
+      f"strict tolerance {cw['tol']:g}")
+C = DATA["cases"]
+ex = C["350"]["cwt_exact_nowi"]
+print(f"exact coupling: {ex['n_scales']} scales + residual column, lead-in {ex['lead_in_s']:.1f} s"
+      f" ({ex['lead_in_rule']})")
+
+# %% [markdown]
+# **Live check of the stored reference.** The monolithic solution (0.6 s) is recomputed and
+# compared with the stored curve:
+
+# %%
+mono = {}
+for v in (350.0, 585.0):
+    mono[v] = ttb.simulate(P, v, wheelset_inertia=False)
+    with np.load(CURVES) as z:
+        stored = z[f"nowi_{v:g}__monolithic__bridge_midspan_acc"]
+    a = mono[v]["bridge_midspan_acc"]
+    d = np.abs(a - stored).max() / np.abs(a).max()
+    print(f"{v:5.0f} km/h: live monolithic vs stored curve, max difference / peak = "
+          f"{'< 1e-6' if d < 1e-6 else f'{d:.1e}'}")
+    assert d < 1e-6
+
+# %% [markdown]
+# ## The variants
+#
+# All runs use the paper's own setting (3.2 m rail elements, $\Delta t$ = 1 ms, average
+# acceleration) and the seeded German-spectrum irregularity. The wavelet-domain variants:
+#
+# - **exact coupling** (`coupling="exact"`): both subsystems integrated along $b$, the moving
+#   contact applied in the time domain, the bank completed by the residual column;
+# - **paper's coupling** (`coupling="paper"`): Eqs. 30-33 as written, Eq. 10 for the moving
+#   contact, no residual column (time histories = ICWT of the scales);
+# - with or without the wheelset inertia $-m_w \ddot z_w$ in Eq. 18. Without it
+#   (`wheelset_inertia=False`, READING.md's comparison variant) there is nothing to lag and
+#   both couplings converge with the paper's exchange of forces; with it, the paper's lagged
+#   inertia (`inertia="lagged"`) is the added-mass partition that the solution chapter found
+#   divergent in the time domain, and `inertia="implicit"` keeps the wheelset mass on the
+#   track side as a moving added mass inside the along-$b$ integration.
+#
+# Each wavelet-domain run is compared with the monolithic solution **of the same model**
+# (with or without the wheelset inertia).
+
+# %%
+def status_line(key, rec):
+    s = rec["status"]
+    if s == "converged":
+        return (f"{key:26s}: converged in {rec['iterations']:2d} iterations, bridge acc. rel. L2 "
+                f"{rec['errors']['bridge_midspan_acc']['rel_l2']:.2e}")
+    if s in ("diverged", "not converged"):
+        h = rec.get("residual_history", [])
+        return (f"{key:26s}: {s} after {len(h) + 1} iterations (residual {h[0]:.1e} -> "
+                f"{h[-1]:.1e})" if h else f"{key:26s}: {s}")
+    return f"{key:26s}: {s}"
+
+
+KEYS = ("cwt_exact_nowi", "cwt_paper_nowi", "cwt_exact_implicit", "cwt_paper_implicit",
+        "cwt_paper_lagged_energy", "cwt_paper_lagged_strict", "cwt_exact_lagged_strict")
+for v in ("350", "585"):
+    print(f"--- {v} km/h")
+    for k in KEYS:
+        if k in C[v]:
+            print(status_line(k, C[v][k]))
+IMPLICIT = all(C[v].get("cwt_exact_implicit", {}).get("status") == "converged"
+               for v in ("350", "585"))
+
+# %% [markdown]
+# ## Figure 5
+#
+# The paper's Figure 5 at 350 km/h: (a) car-body and (b) bridge mid-span vertical
+# acceleration, CWT-ICWT against direct integration. Here the time-domain reference is the
+# monolithic solution, and both wavelet-domain couplings are drawn.
+
+# %% tags=["hide-input"] mystnb={"figure": {"caption": "Figure 5 at 350 km/h (as published, without the wheelset inertia): (a) first car body, (b) bridge mid-span vertical acceleration (downward positive). Black: monolithic time-domain integration; blue dashed: CWT-ICWT with the exact coupling (on top of the black curve); red dotted: CWT-ICWT with the paper's coupling (Eqs. 30-33: Eq. 10 for the moving contact, the ICWT of a 2-100 Hz bump bank without a residual channel).", "name": "fig-verif-fig5-350"}}
+fig = vf.fig5(P, speed_kmh=350.0, wheelset_inertia=False, curves=CURVES, compute=False)
+plt.show()
+
+# %% tags=["hide-input"] mystnb={"figure": {"caption": "As the previous figure at the resonant speed 585 km/h (first loading order V / l_v = 6.5 Hz at the bridge's first frequency).", "name": "fig-verif-fig5-585"}}
+fig = vf.fig5(P, speed_kmh=585.0, wheelset_inertia=False, curves=CURVES, compute=False)
+plt.show()
+
+# %% [markdown]
+# ## Error tables
+#
+# Per signal: relative L2 error $\|x - x_\mathrm{ref}\|_2 / \|x_\mathrm{ref}\|_2$ over the
+# whole record, the signed error of the peak $\max|x| / \max|x_\mathrm{ref}| - 1$, the largest
+# pointwise error over the peak, and the correlation coefficient. The wheel-rail force is
+# compared by its dynamic part (all 32 wheels, the static load subtracted).
+
+# %%
+NAMES = ("bridge_midspan_acc", "car1_acc", "bridge_midspan_disp", "rail_mid_acc",
+         "wheel_rail_force")
+LABELS = {"cwt_exact_nowi": "exact coupling, no wheelset inertia",
+          "cwt_paper_nowi": "paper's coupling, no wheelset inertia",
+          "cwt_exact_implicit": "exact coupling, implicit wheelset inertia",
+          "cwt_paper_implicit": "paper's coupling, implicit wheelset inertia",
+          "cwt_paper_lagged_energy": "paper's coupling, lagged inertia, 10 % energy test"}
+md = []
+for v in ("350", "585"):
+    for k, lab in LABELS.items():
+        rec = C[v].get(k, {})
+        if rec.get("status") != "converged":
+            continue
+        tab = vf.ErrorTable.from_dict(f"{v} km/h, {lab}", rec["errors"], NAMES)
+        md.append(f"**{v} km/h, {lab}** ({rec['iterations']} iterations)\n\n"
+                  + tab.to_markdown().replace(f"signal ({tab.label})", "signal") + "\n")
+display(Markdown("\n".join(md)))
+
+# %%
+for v in ("350", "585"):
+    for k in ("cwt_exact_nowi", "cwt_paper_nowi", "cwt_exact_implicit", "cwt_paper_implicit"):
+        rec = C[v].get(k, {})
+        if rec.get("status") != "converged":
+            continue
+        e = rec["errors"]
+        print(f"{v} km/h {k:19s}: rel. L2 bridge acc. {e['bridge_midspan_acc']['rel_l2']:.2e}, "
+              f"car body {e['car1_acc']['rel_l2']:.2e}, deflection "
+              f"{e['bridge_midspan_disp']['rel_l2']:.2e}, wheel force "
+              f"{e['wheel_rail_force']['rel_l2']:.2e}")
+    assert C[v]["cwt_exact_nowi"]["errors"]["bridge_midspan_acc"]["rel_l2"] <= 0.02  # target
+
+# %% [markdown]
+# **Exact coupling.** The wavelet-domain solution with the exact coupling reproduces the
+# monolithic one: the bridge mid-span acceleration to about 1e-5 (relative L2) -- far inside
+# the issue's 2 % -- and the deflection as well; what is left is the lead-in tolerance (1e-3 of
+# the bump's envelope). The car body carries the largest error (a few 1e-3): most of its
+# motion is the 0.48 Hz bounce, below the bank, integrated along $b$ in the residual column
+# with the longest lead-in.
+#
+# **Paper's coupling.** The accelerations look right to the eye at the bridge
+# ({numref}`fig-verif-fig5-350`) but are several per cent off, the car body is off by about
+# half, and the bridge deflection is almost entirely missing. The reasons are separable:
+# the ICWT of a bank without a low-pass channel has no content below its lowest scale (the
+# deflection bowl of the passing train, the car-body bounce; {numref}`fig-wd-residual`), and
+# Eq. 10 misrepresents the moving contact (next section).
+#
+# ## Where Eq. 10 holds: error maps for the wheel-rail force
+#
+# The paper's Eq. 33 rests on Eq. 10 applied to the moving projection: the share of wheel
+# $j$'s force $P_j$ on a rail DOF $d$ is $N_d(x_j(t))\, P_j(t)$, and Eq. 10 takes its transform
+# as $N_d(x_j(b))\, W_{P_j}(a, b)$. Computed live from the monolithic wheel-rail forces at
+# 350 km/h, for the four wheels of the first car and the vertical DOF of the rail node above
+# mid-span (`ttb.verification.eq10_error_map`):
+
+# %%
+E10 = vf.eq10_error_map(mono[350.0], P, wheels=(0, 1, 2, 3), voices_per_octave=8)
+bands = ((2, 5), (5, 15), (15, 40), (40, 100))
+rows = ["| band (Hz) | dynamic force | total force (static part exact, Eq. 33) |",
+        "|---|---|---|"]
+for b in bands:
+    ed, et = E10.band_error(*b, "dyn"), E10.band_error(*b, "tot")
+    rows.append(f"| {b[0]}-{b[1]} | {100 * ed:.0f} % | {100 * et:.1f} % |")
+    print(f"Eq. 10, {b[0]:3d}-{b[1]:3d} Hz: relative L2 error, dynamic force {100 * ed:6.1f} %, "
+          f"total force {100 * et:5.1f} %")
+assert min(E10.band_error(*b, "dyn") for b in bands) > 0.5
+display(Markdown("\n".join(rows)))
+
+# %% tags=["hide-input"] mystnb={"figure": {"caption": "Eq. 10 for the wheel-rail force projected on the rail node above mid-span, four wheels of the first car, 350 km/h. Top: the exact transform of the total projected force (normalised). Middle: error of Eq. 10 for the dynamic force, relative to the largest exact coefficient: O(1) at every scale while a wheel is on the element pair of the node. Bottom: the same for the total force with the static part transformed exactly, as Eq. 33 does: small below ~15 Hz, where the static moving load dominates, large above.", "name": "fig-verif-eq10"}}
+w0 = E10.t[np.argmax(np.abs(E10.exact_tot).max(axis=0))]
+sel = (E10.t > w0 - 0.6) & (E10.t < w0 + 0.9)
+E_win = vf.eq10_error_map(mono[350.0], P, wheels=(0, 1, 2, 3), voices_per_octave=8,
+                          window=(float(E10.t[sel][0]), float(E10.t[sel][-1])))
+fig = E_win.plot(fig=plt.figure(figsize=(8, 7.5)))
+plt.show()
+
+# %% [markdown]
+# $N_d(x_j(t))$ is a pulse of $2 l_{re}/V$ = 66 ms per wheel; Eq. 10 would need it to vary
+# slowly over the wavelet's duration (hundreds of ms below 15 Hz). For the dynamic force it
+# fails by more than 100 % in every band. The total force *looks* right at low frequencies only
+# because the exactly transformed static moving load dominates there -- the same reason the
+# paper's bridge acceleration, driven mostly by the static moving load at these speeds, is only
+# a few per cent off, while the dynamic interaction (car body, wheel force) is not.
+#
+# ## Iterations: wavelet domain against time domain
+#
+# The residual is the change of the wheel-rail force history between iterations relative to
+# the first dynamic force, in both domains. Time domain: `simulate(method="iteration")`,
+# paper's form (the wheelset inertia lagged) and the convergent form (the wheelset mass
+# implicit), with the wheelset inertia; and without it (where the two forms coincide: there
+# is nothing to lag), the counterpart of the wavelet-domain runs without $m_w$. The last
+# column is the largest error of the bridge mid-span acceleration over its peak.
+
+# %%
+rows = ["| domain | variant | outcome | iterations | residuals (first ... last) | "
+        "bridge acc. vs monolithic |", "|---|---|---|---|---|---|"]
+
+
+def row(domain, variant, rec, err=None):
+    h = rec.get("residual_history") or []
+    n_it = rec.get("iterations", len(h) + 1)
+    hs = f"{h[0]:.1e} ... {h[-1]:.1e}" if h else "--"
+    e = "--" if err is None else f"{100 * err:.3g} %"
+    return f"| {domain} | {variant} | {rec['status']} | {n_it} | {hs} | {e} |"
+
+
+for v in ("350", "585"):
+    ti = C[v]["time_iteration"]
+    rows.append(row("time", f"{v} km/h, paper form, strict", ti["paper"]))
+    rows.append(row("time", f"{v} km/h, convergent form, strict", ti["convergent"],
+                    ti["convergent"].get("err_acc")))
+    rows.append(row("time", f"{v} km/h, paper form, 10 % energy test", ti["paper_energy"],
+                    ti["paper_energy"].get("err_acc")))
+    tn = C[v].get("time_iteration_nowi")
+    if tn is not None:
+        rows.append(row("time", f"{v} km/h, no wheelset inertia, strict", tn["paper"],
+                        tn["paper"].get("err_acc")))
+    for k, lab in (("cwt_exact_nowi", "exact, no wheelset inertia"),
+                   ("cwt_paper_nowi", "paper, no wheelset inertia"),
+                   ("cwt_exact_implicit", "exact, implicit inertia"),
+                   ("cwt_paper_implicit", "paper, implicit inertia"),
+                   ("cwt_paper_lagged_energy", "paper, lagged inertia, 10 % energy test"),
+                   ("cwt_paper_lagged_strict", "paper, lagged inertia, strict"),
+                   ("cwt_exact_lagged_strict", "exact, lagged inertia, strict")):
+        rec = C[v].get(k)
+        if rec is None or rec["status"] in ("unavailable", "error"):
+            continue
+        err = rec["errors"]["bridge_midspan_acc"]["max_error"] if "errors" in rec else None
+        rows.append(row("wavelet", f"{v} km/h, {lab}", rec, err))
+display(Markdown("\n".join(rows)))
+
+# %% tags=["hide-input"] mystnb={"figure": {"caption": "Residual histories of the intersystem iteration at 350 km/h (left) and 585 km/h (right). Time domain (grey): the paper's form with the lagged wheelset inertia diverges, the convergent form contracts to round-off; black dotted: the time-domain iteration without the wheelset inertia. Wavelet domain (colours): without the wheelset inertia both couplings contract at the same rate; with the paper's lagged inertia the wavelet-domain iteration diverges as in time.", "name": "fig-verif-residuals"}}
+fig, axs = plt.subplots(1, 2, figsize=(9.5, 4), sharey=True)
+styles = {"cwt_exact_nowi": ("tab:blue", "o-", "CWT exact, no $m_w$"),
+          "cwt_paper_nowi": ("tab:red", "s-", "CWT paper, no $m_w$"),
+          "cwt_exact_implicit": ("tab:green", "^-", "CWT exact, implicit $m_w$"),
+          "cwt_paper_implicit": ("tab:olive", "v-", "CWT paper, implicit $m_w$"),
+          "cwt_paper_lagged_strict": ("tab:purple", "x-", "CWT paper, lagged $m_w$"),
+          "cwt_exact_lagged_strict": ("tab:pink", "+-", "CWT exact, lagged $m_w$")}
+for ax, v in zip(axs, ("350", "585"), strict=True):
+    ti = C[v]["time_iteration"]
+    for form, ls in (("paper", "--"), ("convergent", "-")):
+        h = ti[form]["residual_history"]
+        ax.semilogy(np.arange(2, len(h) + 2), h, ls, color="0.5", lw=1.2,
+                    label=f"time, {form} form")
+    if "time_iteration_nowi" in C[v]:
+        h = C[v]["time_iteration_nowi"]["paper"]["residual_history"]
+        ax.semilogy(np.arange(2, len(h) + 2), h, ":", color="k", lw=1.2,
+                    label="time, no $m_w$")
+    for k, (c, st, lab) in styles.items():
+        rec = C[v].get(k)
+        if rec is None or not rec.get("residual_history"):
+            continue
+        h = rec["residual_history"]
+        ax.semilogy(np.arange(2, len(h) + 2), h, st, color=c, ms=4, label=lab)
+    ax.set_title(f"{v} km/h")
+    ax.set_xlabel("iteration $i$")
+    ax.grid(True, which="both", alpha=0.3)
+axs[0].set_ylabel(r"$\|F_i - F_{i-1}\| / \|F_1 - W\|$")
+axs[1].legend(fontsize=7, loc="upper right")
+fig.tight_layout()
+plt.show()
+
+# %% [markdown]
+# ## What "significant consistency" rests on
+#
+# The paper's Figure 5 and its one-sentence verdict rest on three things that the numbers above
+# separate.
+#
+# 1. **The comparison is of accelerations, by eye.** The bridge mid-span acceleration is the
+#    signal on which the paper's coupling does best: its content lies mostly inside the bank and
+#    is driven mainly by the static moving load, which Eq. 33 transforms exactly. A few per
+#    cent of relative L2 error is invisible at the scale of a figure. The bridge deflection
+#    (missing almost entirely), the car-body acceleration and the dynamic wheel-rail force,
+#    none of which Figure 5 shows, are where the paper's formulation fails.
+# 2. **The approximation Eq. 10** does not hold for the moving-contact projection
+#    ({numref}`fig-verif-eq10`): more than 100 % error for the dynamic force in every band.
+#    The exact coupling avoids it by applying the projection in the time domain, where it is
+#    exact; with it the wavelet-domain solution *is* the monolithic one to 1e-5.
+# 3. **The missing quasi-static content.** A bank of bump wavelets has no DC and nothing below
+#    its lowest scale; the paper's ICWT (Eq. 3) of the scales cannot return the bridge's
+#    deflection bowl or the car-body bounce. A residual (low-pass) channel, integrated along
+#    $b$ like a scale, makes the reconstruction exact ({numref}`fig-wd-residual`).
+#
+# And the convergence test: with the wheelset inertia lagged, as Eq. 18 is written, the
+# wavelet-domain iteration diverges just as the time-domain one does (the added-mass
+# instability, {numref}`fig-verif-residuals`); the paper's 10 % test on the signal energy of
+# the wheel-rail force stops it after a few iterations at an answer whose error the table
+# above states. The paper's conclusion that the CWT route "is proved to be feasible" holds in
+# the sense that the wavelet-domain equations 16 and 30 are exact and integrable along $b$
+# -- given a lead-in, a residual channel and the exact treatment of the moving contact -- but
+# not for Eqs. 32-33 as written.
