@@ -292,7 +292,8 @@ def plot_state(state: ExplorerState, fig=None, acc_lim: float | None = None):
     state : ExplorerState
     fig : matplotlib Figure, optional
         Cleared and reused (the live widget redraws into one figure); new (7.5 x 5.2 in) if
-        not given.
+        not given. The axes are placed at fixed positions (no layout engine: half the drawing
+        time of a constrained layout, which matters for the live widget).
     acc_lim : float, optional
         Symmetric y limit (m/s^2) of the history; default the state's peak.
 
@@ -305,10 +306,13 @@ def plot_state(state: ExplorerState, fig=None, acc_lim: float | None = None):
     if not isinstance(state, ExplorerState):
         raise ValueError(f"state must be an ExplorerState (got {type(state).__name__})")
     if fig is None:
-        fig = plt.figure(figsize=(7.5, 5.2), layout="constrained")
+        fig = plt.figure(figsize=(7.5, 5.2))
     else:
         fig.clear()
-    ax1, ax2 = fig.subplots(2, 1, sharex=True, height_ratios=(1, 1.3))
+    fig.set_layout_engine("none")
+    ax1, ax2 = fig.subplots(2, 1, sharex=True, height_ratios=(1, 1.3),
+                            gridspec_kw={"left": 0.1, "right": 0.86, "top": 0.94,
+                                         "bottom": 0.09, "hspace": 0.08})
     ax1.axvspan(state.t_on, state.t_off, color="0.9", lw=0, label="train on the span")
     ax1.plot(state.t, state.acc, lw=0.6, color="C0")
     lim = 1.05 * (state.peak_acc if acc_lim is None else acc_lim)
@@ -321,6 +325,9 @@ def plot_state(state: ExplorerState, fig=None, acc_lim: float | None = None):
     mesh = ax2.pcolormesh(state.t_cols, state.freqs, state.scalogram, shading="nearest",
                           cmap="viridis", vmin=0.0, rasterized=True)
     ax2.set_yscale("log")
+    ticks = [f for f in (0.5, 1, 2, 5, 10, 20, 50) if f_min <= f <= f_max]
+    ax2.set_yticks(ticks, [f"{f:g}" for f in ticks])
+    ax2.minorticks_off()
     ax2.set_ylim(f_min, f_max)
     edge = np.clip(state.coi, f_min, f_max)
     ax2.fill_between(state.t_cols, f_min, edge, facecolor="white", alpha=0.45,
@@ -338,7 +345,9 @@ def plot_state(state: ExplorerState, fig=None, acc_lim: float | None = None):
     ax2.set_xlim(state.t[0], state.t[-1])
     ax2.set_xlabel("Time (s)")
     ax2.set_ylabel("Frequency (Hz)")
-    fig.colorbar(mesh, ax=ax2, pad=0.01, label="|W| (L1, m/s²)")
+    pos = ax2.get_position()
+    cax = fig.add_axes((0.875, pos.y0, 0.018, pos.height))
+    fig.colorbar(mesh, cax=cax, label="|W| (L1, m/s²)")
     return fig
 
 
@@ -659,7 +668,7 @@ def live_explorer(cache: ExplorerCache, initial_kmh: float = 350.0,
     # notebook executors need no output capturing for it.
     image = widgets.Image(format="png", layout=widgets.Layout(max_width="100%"))
     status = widgets.HTML()
-    fig = Figure(figsize=(7.5, 5.2), layout="constrained")
+    fig = Figure(figsize=(7.5, 5.2))
     quiet = [False]
 
     def update(change=None) -> ExplorerState | None:
