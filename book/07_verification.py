@@ -175,9 +175,11 @@ for v in ("350", "585"):
 # motion is the 0.48 Hz bounce, below the bank, integrated along $b$ in the residual column
 # with the longest lead-in.
 #
-# **Paper's coupling.** The accelerations look right to the eye at the bridge
-# ({numref}`fig-verif-fig5-350`) but are several per cent off, the car body is off by about
-# half, and the bridge deflection is almost entirely missing. The reasons are separable:
+# **Paper's coupling.** The bridge acceleration looks right to the eye
+# ({numref}`fig-verif-fig5-350`) -- correlation 0.99 -- but is 13-17 % off in relative L2; the
+# car body is 26-61 % off, the rail 53-62 %, the dynamic wheel force 14-19 %, and the bridge
+# deflection is mostly missing (98 % at 350 km/h, 67 % at the resonant 585 km/h, where more of
+# it oscillates at the bridge frequency, inside the bank). The reasons are separable:
 # the ICWT of a bank without a low-pass channel has no content below its lowest scale (the
 # deflection bowl of the passing train, the car-body bounce; {numref}`fig-wd-residual`), and
 # Eq. 10 misrepresents the moving contact (next section).
@@ -216,8 +218,8 @@ plt.show()
 # slowly over the wavelet's duration (hundreds of ms below 15 Hz). For the dynamic force it
 # fails by more than 100 % in every band. The total force *looks* right at low frequencies only
 # because the exactly transformed static moving load dominates there -- the same reason the
-# paper's bridge acceleration, driven mostly by the static moving load at these speeds, is only
-# a few per cent off, while the dynamic interaction (car body, wheel force) is not.
+# paper's bridge acceleration, driven mostly by the static moving load, is the best of its
+# signals, while the dynamic interaction (car body, rail, wheel force) is not.
 #
 # ## Iterations: wavelet domain against time domain
 #
@@ -306,10 +308,11 @@ plt.show()
 #
 # 1. **The comparison is of accelerations, by eye.** The bridge mid-span acceleration is the
 #    signal on which the paper's coupling does best: its content lies mostly inside the bank and
-#    is driven mainly by the static moving load, which Eq. 33 transforms exactly. A few per
-#    cent of relative L2 error is invisible at the scale of a figure. The bridge deflection
-#    (missing almost entirely), the car-body acceleration and the dynamic wheel-rail force,
-#    none of which Figure 5 shows, are where the paper's formulation fails.
+#    is driven mainly by the static moving load, which Eq. 33 transforms exactly. A relative L2
+#    error of 13-17 % with a correlation of 0.99 is hard to see at the scale of a figure. The
+#    bridge deflection (mostly missing), the rail and the dynamic wheel-rail force, none of
+#    which Figure 5 shows, and the car body, which it does show, are where the paper's
+#    formulation fails.
 # 2. **The approximation Eq. 10** does not hold for the moving-contact projection
 #    ({numref}`fig-verif-eq10`): more than 100 % error for the dynamic force in every band.
 #    The exact coupling avoids it by applying the projection in the time domain, where it is

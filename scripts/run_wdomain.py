@@ -4,7 +4,7 @@ Usage (from the repository root)::
 
     .venv/bin/python scripts/run_wdomain.py            # runs the missing cases (resumable)
     .venv/bin/python scripts/run_wdomain.py --force    # recompute every case
-    .venv/bin/python scripts/run_wdomain.py --only implicit   # cases whose key contains it
+    .venv/bin/python scripts/run_wdomain.py --only implicit --force  # recompute those cases
 
 Setting: :func:`ttb.studies.as_published_parameters` (3.2 m rail elements, dt = 1 ms, the
 paper's setting), seeded irregularity, 350 and 585 km/h, the bump wavelet on 2-100 Hz with
@@ -113,8 +113,10 @@ def main() -> None:
     args = ap.parse_args()
     p = st.as_published_parameters()
     W0 = float(p.vehicle.static_wheel_load)
-    data = {} if args.force else _load()
-    curves = {} if args.force else _load_curves()
+    # --force recomputes the selected cases (all, or those matching --only); others are kept
+    full = args.force and args.only is None
+    data = {} if full else _load()
+    curves = {} if full else _load_curves()
     data.update({"ttb_version": ttb.__version__, "setting": "as_published",
                  "cwt_options": CWT, "speeds_kmh": list(SPEEDS), "signals": list(SIGNALS),
                  "static_wheel_load": W0})
@@ -138,7 +140,7 @@ def main() -> None:
                        "peak_bridge_disp": float(np.abs(m["bridge_midspan_disp"]).max())}
         for key, kw_t in (("time_iteration", {}),
                           ("time_iteration_nowi", {"wheelset_inertia": False})):
-            if args.force or key not in dv:  # cheap: always completed
+            if full or key not in dv:  # cheap: always completed
                 print(f"{sk} km/h: time-domain iteration study {kw_t}", flush=True)
                 dv[key] = st.iteration_study(p, v, max_iter=30, tol=1e-8, **kw_t)
         _save(data, curves)
