@@ -10,6 +10,8 @@
 #       - file: book/03_track_bridge
 #       - file: book/04_irregularity
 #       - file: book/05_solution
+      - file: book/06_wavelet_domain
+      - file: book/07_verification
 #   - caption: Appendix
 #     chapters:
 #       - file: book/appendix_architecture

@@ -324,9 +324,16 @@ plt.show()
 #
 # And the convergence test: with the wheelset inertia lagged, as Eq. 18 is written, the
 # wavelet-domain iteration diverges just as the time-domain one does (the added-mass
-# instability, {numref}`fig-verif-residuals`); the paper's 10 % test on the signal energy of
-# the wheel-rail force stops it after a few iterations at an answer whose error the table
-# above states. The paper's conclusion that the CWT route "is proved to be feasible" holds in
+# instability, {numref}`fig-verif-residuals`), the residual growing 5-19 times per
+# iteration. Whether the paper's 10 % test notices depends on what "the signal energy of the
+# wheel-rail force" measures. Computed from the wavelet transform (Eq. 5), it cannot contain
+# the static load -- the wavelets have no DC -- so it is the energy of the dynamic force, which
+# changes by O(1) per iteration: in the wavelet domain the test never accepts, and the
+# divergence is detected first. Computed in time from the total force, as the time-domain
+# iteration does, the static load dominates the energy: at 350 km/h the test accepts the
+# second iterate, whose bridge acceleration is 176 % off (table above). A 10 % tolerance on an
+# energy is in any case a loose test -- an energy within 10 % allows an amplitude error of
+# about 5 % and says nothing about phase. The paper's conclusion that the CWT route "is proved to be feasible" holds in
 # the sense that the wavelet-domain equations 16 and 30 are exact and integrable along $b$
 # -- given a lead-in, a residual channel and the exact treatment of the moving contact -- but
 # not for Eqs. 32-33 as written.
