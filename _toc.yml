@@ -10,8 +10,6 @@
 #       - file: book/03_track_bridge
 #       - file: book/04_irregularity
 #       - file: book/05_solution
-      - file: book/06_wavelet_domain
-      - file: book/07_verification
 #   - caption: Appendix
 #     chapters:
 #       - file: book/appendix_architecture
@@ -29,6 +27,7 @@ parts:
     chapters:
       - file: book/08_resonance
       - file: book/09_scalograms
+      - file: book/10_explorer
   - caption: Appendix
     chapters:
       - file: book/appendix_architecture
