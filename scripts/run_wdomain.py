@@ -155,6 +155,13 @@ def main() -> None:
                 continue
             kw = dict(CWT)
             kw.update(opts)
+            twin = dv.get("cwt_paper_lagged_energy", {})
+            if key == "cwt_paper_lagged_strict" and twin.get("status") == "diverged":
+                # the same iterates as the energy-test run (only the stopping rule differs),
+                # which diverged before the 10 % test accepted any
+                dv[key] = dict(twin, options=kw, same_as="cwt_paper_lagged_energy")
+                print(f"{sk} km/h: {key}: same iterates as cwt_paper_lagged_energy (diverged)")
+                continue
             print(f"{sk} km/h: {key} {opts}", flush=True)
             t0 = time.perf_counter()
             rec: dict = {"options": dict(kw), "reference": ref_key}
