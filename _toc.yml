@@ -23,6 +23,8 @@ parts:
       - file: book/03_track_bridge
       - file: book/04_irregularity
       - file: book/05_solution
+      - file: book/06_wavelet_domain
+      - file: book/07_verification
   - caption: Resonance analysis
     chapters:
       - file: book/08_resonance
