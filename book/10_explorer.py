@@ -69,7 +69,7 @@ print(f"grid computed in {t_grid:.1f} s (two threads)")
 # 30 Hz to keep off the colour scale). The colour scale of each state is its own (from 0
 # to its largest $|W|$, printed at the top of the colour bar), as in the paper's figures.
 
-# %%
+# %% tags=["hide-input"]
 # NBVAL_IGNORE_OUTPUT
 # (a ~1 MB page of embedded states: its pixels are not compared; the numbers it shows are
 # printed in the cells below and checked in tests/test_explorer.py)
