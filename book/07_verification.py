@@ -301,6 +301,11 @@ fig.tight_layout()
 plt.show()
 
 # %% [markdown]
+# Without the wheelset inertia the wavelet-domain iteration follows the time-domain one
+# residual for residual (black dotted against the blue and red markers): it is the same
+# fixed-point map, exchanged through the transforms, and the transforms do not change its
+# contraction. With the inertia lagged, both domains diverge alike, the exact coupling fastest.
+#
 # ## What "significant consistency" rests on
 #
 # The paper's Figure 5 and its one-sentence verdict rest on three things that the numbers above

@@ -245,7 +245,8 @@ def fig5(params=None, *, results: Mapping[str, Any] | None = None, speed_kmh: fl
     Parameters
     ----------
     params : Params, optional
-        Only used when computing (default :func:`ttb.studies.as_published_parameters`).
+        Default :func:`ttb.studies.as_published_parameters`, the setting of the stored
+        curves; other parameters are always computed.
     results : dict label -> Result, optional
         Draw these (keys ``"monolithic"``, ``"cwt_exact"``, ``"cwt_paper"``; any subset).
     speed_kmh : float
@@ -282,8 +283,12 @@ def fig5(params=None, *, results: Mapping[str, Any] | None = None, speed_kmh: fl
         for k, r in results.items():
             data[k] = {s: np.asarray(r[s]) for s, _ in FIG5_SIGNALS}
     else:
-        data = _load_curves(Path(curves) if curves is not None else CURVES_PATH,
-                            float(speed_kmh), variant)
+        from ttb.studies import as_published_parameters
+
+        # the stored curves are of the paper's setting; other parameters are computed
+        stored_ok = params is None or params == as_published_parameters()
+        data = (_load_curves(Path(curves) if curves is not None else CURVES_PATH,
+                             float(speed_kmh), variant) if stored_ok else None)
         if data is None:
             if not compute:
                 raise FileNotFoundError(f"no stored Fig. 5 curves for {speed_kmh:g} km/h "
