@@ -64,9 +64,9 @@ SIGNALS = ("bridge_midspan_disp", "bridge_midspan_acc", "rail_mid_acc", "sleeper
 _OPTIONS = ("form", "criterion", "tol", "max_iter", "relaxation", "newmark", "t_end",
             "progress", "track", "dt", "l_re", "store", "substeps", "engine",
             "wheelset_inertia", "coupling", "inertia", "wavelet", "freq_range", "n_scales",
-            "voices_per_octave", "residual", "lead_tol")
+            "voices_per_octave", "residual", "lead_tol", "anderson")
 _CWT_OPTIONS = ("coupling", "inertia", "wavelet", "freq_range", "n_scales", "voices_per_octave",
-                "residual", "lead_tol", "criterion", "tol", "max_iter")
+                "residual", "lead_tol", "anderson", "criterion", "tol", "max_iter")
 
 #: Largest rail-element Courant number ``V dt / l_re`` at which average-acceleration Newmark
 #: stays stable with the moving-mass terms (Floquet analysis of the wheel on the periodic
@@ -261,7 +261,7 @@ def _validate(method, loads, speed_kmh, options) -> dict[str, Any]:
         if loads != "interaction":
             raise ValueError("method='cwt' needs loads='interaction'")
     else:
-        bad = [k for k in _CWT_OPTIONS[:8] if k in o]
+        bad = [k for k in _CWT_OPTIONS[:9] if k in o]
         if bad:
             raise ValueError(f"option(s) {bad} only apply to method='cwt'")
     o["progress"] = _progress_fn(o.get("progress"))

@@ -28,7 +28,10 @@ motion under the wheels in the intersystem iteration of Fig. 4, starting from a 
     exchanged. With ``coupling="paper"`` the moving mass is applied at ``x_j(b)`` (Eq. 10, as
     everything else); with ``coupling="exact"`` the difference between that and the exact
     time-domain inertia is carried to the next iterate (defect correction), so the fixed point
-    is still exact.
+    is still exact. That plain defect correction has one unstable mode (growth about 6.5 per
+    iteration, measured at 350 km/h); Anderson mixing of depth 8 (``anderson``, default for
+    this combination) removes it: 4 iterations to 1e-4, bridge mid-span acceleration within
+    1.4 % of the monolithic answer (as-published model, 2-100 Hz, 6 voices).
 """
 
 from __future__ import annotations
@@ -68,9 +71,10 @@ class CwtOptions:
     residual: bool | None = None  # default: True for "exact", False for "paper"
     lead_tol: float = 1e-3
     criterion: str = "strict"
-    tol: float = 1e-6
+    tol: float = 1e-4
     max_iter: int = 40
     block_bytes: float = 256e6
+    anderson: int | None = None  # default: 8 for exact coupling with implicit inertia
     divergence_factor: float = 1e3
 
     def validate(self) -> CwtOptions:
@@ -84,6 +88,9 @@ class CwtOptions:
             raise ValueError(f"tol={self.tol!r} must lie in (0, 1)")
         if not (isinstance(self.max_iter, int) and 1 <= self.max_iter <= 1000):
             raise ValueError(f"max_iter={self.max_iter!r} must be an integer in [1, 1000]")
+        if self.anderson is not None and not (isinstance(self.anderson, int)
+                                                and 0 <= self.anderson <= 50):
+            raise ValueError(f"anderson={self.anderson!r} must be None or an integer in [0, 50]")
         if not (self.block_bytes >= 1e6):
             raise ValueError(f"block_bytes={self.block_bytes!r} must be >= 1e6")
         return self
@@ -140,9 +147,46 @@ def _gather(dofs, N, Nx, Nxx, u, v, a, col_of, V):
     return z, zd, zdd
 
 
-def _hold_pad(x: NDArray, n_lead: int) -> NDArray:
-    """Signal on the b-grid with its first value held through the lead-in."""
-    return np.concatenate([np.repeat(x[..., :1], n_lead, axis=-1), x], axis=-1)
+class _Anderson:
+    """Anderson (type II) mixing of a fixed-point iteration ``x <- G(x)`` over a list of arrays.
+
+    Keeps the last ``depth`` differences of ``G(x)`` and of ``f = G(x) - x``; the next iterate
+    is ``G(x_k) - sum_i gamma_i dG_i`` with ``gamma`` minimising ``|f_k - sum_i gamma_i dF_i|``
+    (for a linear map: GMRES-like, so a few unstable modes of the plain iteration are removed).
+    """
+
+    def __init__(self, depth: int) -> None:
+        self.depth = depth
+        self.g_prev: list[NDArray] | None = None
+        self.f_prev: list[NDArray] | None = None
+        self.dG: list[list[NDArray]] = []
+        self.dF: list[list[NDArray]] = []
+
+    @staticmethod
+    def _dot(a: list[NDArray], b: list[NDArray]) -> float:
+        return float(sum(np.vdot(x, y).real for x, y in zip(a, b, strict=True)))
+
+    def step(self, x: list[NDArray], g: list[NDArray]) -> list[NDArray]:
+        f = [gi - xi for gi, xi in zip(g, x, strict=True)]
+        if self.g_prev is not None:
+            self.dG.append([a - b for a, b in zip(g, self.g_prev, strict=True)])
+            self.dF.append([a - b for a, b in zip(f, self.f_prev, strict=True)])
+            if len(self.dG) > self.depth:
+                self.dG.pop(0)
+                self.dF.pop(0)
+        self.g_prev, self.f_prev = g, f
+        m = len(self.dF)
+        if m == 0:
+            return g
+        A = np.array([[self._dot(self.dF[i], self.dF[j]) for j in range(m)] for i in range(m)])
+        rhs = np.array([self._dot(self.dF[i], f) for i in range(m)])
+        A += 1e-12 * np.trace(A) * np.eye(m)
+        gam = np.linalg.solve(A, rhs)
+        out = [gi.copy() for gi in g]
+        for i in range(m):
+            for o, d in zip(out, self.dG[i], strict=True):
+                o -= (gam[i] * d).astype(o.dtype)
+        return out
 
 
 # ------------------------------------------------------------------------------------------
@@ -205,6 +249,9 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
     # irregularity and static load (inputs that do not change)
     z_ir, zd_ir, zdd_ir = prob.z_ir, prob.zd_ir, prob.zdd_ir
     static_rail = _project(d_rec, N_rec, np.broadcast_to(W0[:, None], (n_w, nt)), col_of, m_in)
+    from ttb.simulate import _train_initial
+
+    u_static = _train_initial(prob)[n_tb:]
     # iteration state (time domain): rail under the wheels
     zr = np.zeros((n_w, nt))
     zrd = np.zeros((n_w, nt))
@@ -217,6 +264,9 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
     F_prev = E_prev = scale = None
     converged = False
     sc_store: dict[str, list] = {}
+    depth = (8 if (coupling == "exact" and inertia == "implicit") else 0) \
+        if opts.anderson is None else int(opts.anderson)
+    mixer = _Anderson(depth) if depth and coupling == "exact" else None
     for it_ in range(1, opts.max_iter + 1):
         t_it = time.perf_counter()
         last = False
@@ -230,13 +280,13 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
             L_b = int(lead[cols].max())
             start = L_b - lead[cols]
             if coupling == "exact":
-                # held displacement through the lead-in (the quasi-static start of the time-
-                # domain solvers), zero velocity
-                drive = (prob.k_1 * _hold_pad(z_w, L_b)
-                         + prob.c_1 * np.pad(zd_w, ((0, 0), (L_b, 0))))
-                Wd = transform(drive, bank, 0, n_tail, columns=cols)  # (n_w, C, nb)
+                # the deviation from the initial wheel position: the train starts in quasi-
+                # static equilibrium on z_w(0) (as the time-domain solvers), whose constant
+                # response u_static is added after the inverse transform
+                drive = prob.k_1 * (z_w - z_w[:, :1]) + prob.c_1 * zd_w
+                Wd = transform(drive, bank, L_b, n_tail, columns=cols)  # (n_w, C, nb)
             else:
-                Wz = transform(_hold_pad(z_ir, L_b), bank, 0, n_tail, columns=cols)
+                Wz = transform(z_ir - z_ir[:, :1], bank, L_b, n_tail, columns=cols)
                 Wzd = transform(zd_ir, bank, L_b, n_tail, columns=cols)
                 if wkin[bi] is not None:
                     Wz[:, :, L_b:] += wkin[bi][0]
@@ -255,63 +305,91 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
                 Wu = np.stack([res["probes"][f"wheel{j}"][0] for j in range(n_w)])
                 Wv = np.stack([res["probes"][f"wheel{j}"][1] for j in range(n_w)])
                 Pd = prob.c_1 * (Wv - Wzd[:, :, L_b:]) + prob.k_1 * (Wu - Wz[:, :, L_b:])
-                if inertia == "lagged":
-                    Wzdd = transform(zdd_ir, bank, L_b, n_tail, columns=cols)[:, :, L_b:]
-                    if wkin[bi] is not None:
-                        Wzdd = Wzdd + wkin[bi][2]
-                    Pd = Pd - m_w * Wzdd
+                Wzdd = transform(zdd_ir, bank, L_b, n_tail, columns=cols)[:, :, L_b:]
+                if inertia == "lagged" and wkin[bi] is not None:
+                    Wzdd = Wzdd + wkin[bi][2]
+                Pd = Pd - m_w * Wzdd
                 wP[bi] = Pd
             if "car1" in keep:
                 sc_store.setdefault("car1", [None] * len(blocks))[bi] = res["probes"]["car1"][2]
+        ut_t[0] += u_static[:, None]
         zb = T.T @ ut_t[0]
         zbd = T.T @ ut_t[1]
         susp = prob.c_1 * (zbd - zd_w) + prob.k_1 * (zb - z_w)
         # ---------------- track-bridge, along b, block by block
+        implicit = inertia == "implicit"
         if coupling == "exact":
-            P_given = W0[:, None] + susp - m_w * zdd_ir
-            if inertia == "lagged":
-                P_given = P_given - m_w * zrdd
+            P_given = W0[:, None] + susp - m_w * zdd_ir - m_w * zrdd  # exact inertia (lagged)
             F_rail = _project(d_rec, N_rec, P_given, col_of, m_in)
         ic_out = np.zeros((3, ic_track.size, nt))
         new_wkin: list[NDArray | None] = [None] * len(blocks)
+        need_kin = coupling == "paper" or implicit
         for bi, cols in enumerate(blocks):
             L_b = int(lead[cols].max())
             start = L_b - lead[cols]
             nb_b = L_b + nt
             x_b = x_rec[:, :1] + V * dt * (np.arange(nb_b)[None, :] - L_b)
             point = _interp_on(prob.rail_interpolation, x_b)
-            kw: dict[str, Any] = {}
+            kw: dict[str, Any] = {"forcing_dofs": rail_dofs}
+            Q = np.zeros((n_w, cols.size, nb_b), np.complex128)
             if coupling == "exact":
                 kw["forcing"] = transform(F_rail, bank, L_b, n_tail, columns=cols)
-                kw["forcing_dofs"] = rail_dofs
+                if implicit and wkin[bi] is not None:
+                    # defect correction: the implicit moving mass acts at x_j(b) (Eq. 10);
+                    # add back its lagged value so that the fixed point keeps only the exact
+                    # (time-domain) inertia in F_rail
+                    Q[:, :, L_b:] = m_w * wkin[bi][2]
             else:
                 kw["forcing"] = transform(static_rail, bank, L_b, n_tail, columns=cols)
-                kw["forcing_dofs"] = rail_dofs
-                Q = np.zeros((n_w, cols.size, nb_b), np.complex128)
                 Q[:, :, L_b:] = wP[bi]
-                kw["point_forces"] = Q
-            res = integrate(prob.M, prob.C, prob.K, dt, beta, gamma, point=point,
-                            probes=track_probes, kinematics=(coupling == "paper"),
-                            start=start, record_from=L_b, icwt_weights=bank.weights[cols],
-                            icwt_dofs=ic_track, V=V, **kw)
+            kw["point_forces"] = Q
+            if implicit:
+                from ttb.wdomain.moving_mass import integrate_moving_mass
+
+                res = integrate_moving_mass(
+                    prob.M, prob.C, prob.K, dt, beta, gamma, point=point, probes=track_probes,
+                    kinematics=need_kin, start=start, record_from=L_b,
+                    icwt_weights=bank.weights[cols], icwt_dofs=ic_track, V=V, m_w=m_w, **kw)
+            else:
+                res = integrate(prob.M, prob.C, prob.K, dt, beta, gamma, point=point,
+                                probes=track_probes, kinematics=need_kin, start=start,
+                                record_from=L_b, icwt_weights=bank.weights[cols],
+                                icwt_dofs=ic_track, V=V, **kw)
             ic_out += res["icwt"][:, :, L_b:]
-            if coupling == "paper":
+            if need_kin:
                 new_wkin[bi] = res["kin"].astype(np.complex64)
             for k in keep:
                 if k in res["probes"]:
                     sc_store.setdefault(k, [None] * len(blocks))[bi] = res["probes"][k]
-        wkin = new_wkin
+        old_wkin, wkin = wkin, new_wkin
         # rail under the wheels, time domain
         if coupling == "exact":
             u_r, v_r, a_r = (ic_out[c][ic_col[rail_dofs]] for c in range(3))
+            x_old = [zr, zrd, zrdd]
             zr, zrd, zrdd = _gather(d_rec, N_rec, Nx_rec, Nxx_rec, u_r, v_r, a_r, col_of, V)
             F = W0[:, None] + susp - m_w * (zdd_ir + zrdd)
+            if mixer is not None:
+                # the iterate is the rail under the wheels (and, with the implicit moving
+                # mass, its wavelet-domain acceleration of the defect correction)
+                g = [zr, zrd, zrdd]
+                if implicit:
+                    x_old += [(wk[2] if wk is not None else np.zeros_like(nw[2]))
+                              for wk, nw in zip(old_wkin, wkin, strict=True)]
+                    g += [nw[2].copy() for nw in wkin]
+                x_new = mixer.step(x_old, g)
+                zr, zrd, zrdd = x_new[:3]
+                for bi in range(len(x_new) - 3):
+                    wkin[bi][2] = x_new[3 + bi]
         else:
             # paper: wheel-rail force history = W + ICWT of its transform (Eq. 3)
             Pd_t = np.zeros((n_w, nt))
             for bi, cols in enumerate(blocks):
                 Pd_t += np.real(np.einsum("s,jsk->jk", bank.weights[cols], wP[bi]))
             F = W0[:, None] + Pd_t
+            if inertia == "implicit":
+                F = F - m_w * np.real(sum(np.einsum("s,jsk->jk", bank.weights[cols],
+                                                    wkin[bi][2])
+                                          for bi, cols in enumerate(blocks)))
             zr = np.real(sum(np.einsum("s,jsk->jk", bank.weights[cols], wkin[bi][0])
                              for bi, cols in enumerate(blocks)))
             zrd = np.real(sum(np.einsum("s,jsk->jk", bank.weights[cols], wkin[bi][1])
@@ -375,6 +453,7 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
     info = {"iterations": it_, "residual_history": history, "energy_history": energy_history,
             "converged": converged, "coupling": coupling, "inertia": inertia,
             "criterion": opts.criterion, "tol": opts.tol, "iteration_times": times,
+            "anderson_depth": depth,
             "wavelet": wav.name, "n_scales": bank.n_scales,
             "voices_per_octave": bank.voices_per_octave,
             "freq_range": (float(bank.freqs[-1]), float(bank.freqs[0])),

@@ -1,0 +1,67 @@
+"""The coupled wavelet-domain solution (method="cwt"): exact coupling = monolithic answer."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+import ttb
+from ttb.studies import as_published_parameters
+
+
+@pytest.fixture(scope="module")
+def small():
+    p = as_published_parameters()
+    return p.replace(vehicle=dataclasses.replace(p.vehicle, n_v=1),
+                     simulation=dataclasses.replace(p.simulation, lead_in=10.0, t_after=0.5))
+
+
+CWT = dict(method="cwt", freq_range=(4.0, 60.0), voices_per_octave=3, tol=1e-6)
+
+
+def test_exact_coupling_without_wheelset_inertia_is_the_monolithic_answer(small):
+    mono = ttb.simulate(small, 350.0, wheelset_inertia=False)
+    r = ttb.simulate(small, 350.0, coupling="exact", inertia="lagged", wheelset_inertia=False,
+                     **CWT)
+    for name, bound in (("bridge_midspan_acc", 5e-3), ("bridge_midspan_disp", 5e-3),
+                        ("car1_acc", 5e-2)):
+        a, b = mono[name], r[name]
+        assert np.linalg.norm(a - b) / np.linalg.norm(a) < bound, name
+    assert r.info["converged"] and r.info["iterations"] >= 3
+    assert r.info["lead_in_s"] > 0 and r.info["residual_column"] is True
+    # the wavelet-domain solution itself, and its inverse transform
+    W = r.scalogram("bridge_midspan_acc")
+    assert W.coefs.shape == (r.info["n_scales"], r.t.size)
+    direct = ttb.cwt(mono["bridge_midspan_acc"], 1 / r.info["dt"], voices_per_octave=3,
+                     freq_range=(4.0, 60.0), boundary="periodic")
+    mid = slice(r.t.size // 3, 2 * r.t.size // 3)
+    j = np.argmax(np.abs(W.coefs[:, mid]).max(axis=1))
+    assert np.allclose(W.freqs, direct.freqs)
+    err = np.abs(W.coefs[j, mid] - direct.coefs[j, mid]).max() / np.abs(direct.coefs[j]).max()
+    assert err < 0.05
+
+
+def test_paper_coupling_without_residual_misses_the_quasi_static_deflection(small):
+    mono = ttb.simulate(small, 350.0, wheelset_inertia=False)
+    r = ttb.simulate(small, 350.0, coupling="paper", inertia="lagged", wheelset_inertia=False,
+                     **CWT)
+    a, b = mono["bridge_midspan_disp"], r["bridge_midspan_disp"]
+    assert np.linalg.norm(a - b) / np.linalg.norm(a) > 0.3
+
+
+def test_lagged_wheelset_inertia_diverges(small):
+    with pytest.raises(ttb.ConvergenceError) as exc:
+        ttb.simulate(small, 350.0, coupling="exact", inertia="lagged", max_iter=8, **CWT)
+    h = exc.value.residual_history
+    assert len(h) >= 2 and max(h) > 10 * h[0]
+
+
+def test_cwt_options_are_validated():
+    with pytest.raises(ValueError, match="coupling"):
+        ttb.simulate(speed_kmh=350.0, method="cwt", coupling="approx")
+    with pytest.raises(ValueError, match="inertia"):
+        ttb.simulate(speed_kmh=350.0, method="cwt", inertia="none")
+    with pytest.raises(ValueError, match="only apply to method='cwt'"):
+        ttb.simulate(speed_kmh=350.0, coupling="exact")
+    with pytest.raises(ValueError, match="freq_range"):
+        ttb.simulate(speed_kmh=350.0, method="cwt", freq_range=(1.0, 900.0))
