@@ -18,6 +18,8 @@ import subprocess
 import sys
 import time
 
+import numpy as np
+
 CASES = {
     "monolithic": dict(method="monolithic"),
     "iteration": dict(method="iteration"),
@@ -44,7 +46,7 @@ def run_case(name: str, n_scales: int, max_iter: int, f_lo: float, f_hi: float) 
     except ttb.ConvergenceError as exc:
         status = f"not converged ({len(exc.residual_history)} residuals)"
     total = time.perf_counter() - t0
-    per_iter = [b - a for a, b in zip([t0] + stamps[:-1], stamps, strict=True)]
+    per_iter = list(np.diff([t0] + stamps))
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024**2  # KiB -> GiB
     return {"case": name, "total_s": total, "iter_s": per_iter, "status": status,
             "iterations": info.get("iterations"), "peak_gb": peak,
