@@ -128,6 +128,24 @@ fig = vf.fig5(P, speed_kmh=585.0, wheelset_inertia=False, curves=CURVES, compute
 plt.show()
 
 # %% [markdown]
+# ### With the wheelset inertia
+#
+# With the wheelset inertia $-m_w \ddot z_w$ in Eq. 18, the paper's lagged exchange diverges in
+# the wavelet domain as in time (below, {numref}`fig-verif-residuals`). With
+# `inertia="implicit"` the wheelset mass rides on the rail as a moving added mass inside the
+# along-$b$ integration (`ttb.wdomain.moving_mass`); in the paper's coupling at $x_j(b)$
+# (Eq. 10 again), in the exact coupling with a defect correction that leaves the exact
+# time-domain inertia at the fixed point (with Anderson mixing, which removes the one unstable
+# mode of the plain correction). These runs stop at a strict tolerance of 1e-4. Note the
+# scale: glued to the 3.2 m rail elements of the published mesh, the wheelset mass makes the
+# bridge acceleration at 350 km/h about ten times larger than without it -- the mesh artefact
+# that the solution chapter's convergence study removes with 0.64 m elements.
+
+# %% tags=["hide-input"] mystnb={"figure": {"caption": "Figure 5 at 350 km/h with the wheelset inertia (as published, 3.2 m rail elements): monolithic time-domain solution (black) against CWT-ICWT with the implicit moving wheelset mass, exact coupling (blue dashed) and paper's coupling (red dotted).", "name": "fig-verif-fig5-350-wi"}}
+fig = vf.fig5(P, speed_kmh=350.0, wheelset_inertia=True, curves=CURVES, compute=False)
+plt.show()
+
+# %% [markdown]
 # ## Error tables
 #
 # Per signal: relative L2 error $\|x - x_\mathrm{ref}\|_2 / \|x_\mathrm{ref}\|_2$ over the
