@@ -7,6 +7,7 @@ import pytest
 
 import ttb
 from ttb.studies import as_published_parameters
+from ttb.wdomain.along_b import make_bank, transform
 
 
 @pytest.fixture(scope="module")
@@ -29,16 +30,15 @@ def test_exact_coupling_without_wheelset_inertia_is_the_monolithic_answer(small)
         assert np.linalg.norm(a - b) / np.linalg.norm(a) < bound, name
     assert r.info["converged"] and r.info["iterations"] >= 3
     assert r.info["lead_in_s"] > 0 and r.info["residual_column"] is True
-    # the wavelet-domain solution itself, and its inverse transform
+    # the wavelet-domain solution itself: at the highest scale (support 0.7 s) it equals the
+    # linear-convolution CWT of the monolithic response continued 1 s past the record
     W = r.scalogram("bridge_midspan_acc")
     assert W.coefs.shape == (r.info["n_scales"], r.t.size)
-    direct = ttb.cwt(mono["bridge_midspan_acc"], 1 / r.info["dt"], voices_per_octave=3,
-                     freq_range=(4.0, 60.0), boundary="periodic")
-    mid = slice(r.t.size // 3, 2 * r.t.size // 3)
-    j = np.argmax(np.abs(W.coefs[:, mid]).max(axis=1))
-    assert np.allclose(W.freqs, direct.freqs)
-    err = np.abs(W.coefs[j, mid] - direct.coefs[j, mid]).max() / np.abs(direct.coefs[j]).max()
-    assert err < 0.05
+    longer = ttb.simulate(small, 350.0, wheelset_inertia=False, t_end=float(r.t[-1]) + 1.0)
+    bank = make_bank(1 / r.info["dt"], (4.0, 60.0), voices_per_octave=3)
+    ref = transform(longer["bridge_midspan_acc"], bank, 0, 2000, columns=[0])[0, :r.t.size]
+    err = np.abs(W.coefs[0] - ref).max() / np.abs(ref).max()
+    assert err < 1e-2
 
 
 def test_paper_coupling_without_residual_misses_the_quasi_static_deflection(small):
