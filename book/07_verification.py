@@ -187,15 +187,25 @@ for v in ("350", "585"):
 
 # %% [markdown]
 # **Exact coupling.** The wavelet-domain solution with the exact coupling reproduces the
-# monolithic one: the bridge mid-span acceleration to about 1e-5 (relative L2) -- far inside
-# the 2 % -- and the deflection as well; what is left is the lead-in tolerance (1e-3 of
-# the bump's envelope). The car body carries the largest error (a few 1e-3): most of its
+# monolithic one without the wheelset inertia: the bridge mid-span acceleration to a few 1e-6
+# (relative L2) -- far inside the 2 % -- and the deflection as well; what is left is the lead-in tolerance (1e-3 of
+# the bump's envelope). The car body and the wheel force carry the largest errors (a few 1e-4 and 1e-3): most of its
 # motion is the 0.48 Hz bounce, below the bank, integrated along $b$ in the residual column
 # with the longest lead-in.
 #
+# **With the wheelset inertia (implicit moving mass).** The exact coupling converges in 4
+# (350 km/h) and 6 (585 km/h) iterations to the strict tolerance 1e-4 and meets the 2 % target
+# for the bridge mid-span acceleration (1.4 % and 0.9 % relative L2), with the car body and
+# the deflection within 0.2 % and 0.04 %; it is not as close as without the inertia. The
+# defect correction that keeps the exact inertia at the fixed point is stopped at 1e-4 here;
+# whether the remaining percent is that stopping point or the Eq. 10 moving mass that the
+# correction has to undo was not separated in these runs. The paper's coupling with the
+# implicit moving mass converges in 7 iterations and lands where it does without the inertia:
+# 12-15 % in the bridge acceleration, 27-61 % in the car body, the deflection mostly missing.
+#
 # **Paper's coupling.** The bridge acceleration looks right to the eye
 # ({numref}`fig-verif-fig5-350`) -- correlation 0.99 -- but is 13-17 % off in relative L2; the
-# car body is 26-61 % off, the rail 53-62 %, the dynamic wheel force 14-19 %, and the bridge
+# car body is 27-61 % off, the rail 53-62 %, the dynamic wheel force 14-19 %, and the bridge
 # deflection is mostly missing (98 % at 350 km/h, 67 % at the resonant 585 km/h, where more of
 # it oscillates at the bridge frequency, inside the bank). The reasons are separable:
 # the ICWT of a bank without a low-pass channel has no content below its lowest scale (the
@@ -339,7 +349,8 @@ plt.show()
 # 2. **The approximation Eq. 10** does not hold for the moving-contact projection
 #    ({numref}`fig-verif-eq10`): more than 100 % error for the dynamic force in every band.
 #    The exact coupling avoids it by applying the projection in the time domain, where it is
-#    exact; with it the wavelet-domain solution *is* the monolithic one to 1e-5.
+#    exact; with it the wavelet-domain solution *is* the monolithic one to a few 1e-6
+#    (without the wheelset inertia; 1 % with it).
 # 3. **The missing quasi-static content.** A bank of bump wavelets has no DC and nothing below
 #    its lowest scale; the paper's ICWT (Eq. 3) of the scales cannot return the bridge's
 #    deflection bowl or the car-body bounce. A residual (low-pass) channel, integrated along
