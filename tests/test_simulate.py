@@ -131,3 +131,18 @@ def test_wheelset_inertia_option_validated_and_paper_iteration_converges_without
     full = simulate(p, 350.0)
     # the wheelset mass is inertia carried by the rail: dropping it changes the response
     assert np.max(np.abs(full["wheel_rail_force"] - mono["wheel_rail_force"])) > 1e3
+
+
+def test_idle_track_steps_skipped_without_changing_the_answer():
+    """Before the first wheel reaches the rail the track is at rest: integrating the train
+    alone there and starting the coupled stepper from its state gives the same crossing."""
+    from ttb.simulate import _run_monolithic, build_problem
+    from ttb.studies import as_published_parameters
+
+    prob, _ = build_problem(as_published_parameters(), 350.0)
+    a = _run_monolithic(prob, skip_idle=False)
+    b = _run_monolithic(prob, skip_idle=True)
+    for key in ("u", "a", "train", "forces"):
+        scale = np.abs(a[key]).max()
+        assert scale > 0
+        assert np.abs(a[key] - b[key]).max() / scale < 1e-9, key
