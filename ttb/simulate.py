@@ -600,7 +600,7 @@ def _run_monolithic(prob: ContactProblem, store_all: bool = False, progress=None
     on = prob.rail_interpolation(prob.x_w).on_rail
     any_on = on.any(axis=0)
     k0 = int(np.argmax(any_on)) - 1 if any_on.any() else prob.t.size - 1
-    if not skip_idle or store_all or k0 < 100:
+    if not skip_idle or store_all or k0 < 100 or k0 > prob.t.size - 3:
         return Stepper(prob, "coupled").run(u0=u0, store_all=store_all, progress=progress,
                                             engine=engine)
     n_tb = prob.n_tb
