@@ -358,7 +358,7 @@ plt.show()
 #
 # And the convergence test: with the wheelset inertia lagged, as Eq. 18 is written, the
 # wavelet-domain iteration diverges just as the time-domain one does (the added-mass
-# instability, {numref}`fig-verif-residuals`), the residual growing 5-19 times per
+# instability, {numref}`fig-verif-residuals`), the residual growing 5-22 times per
 # iteration. Whether the paper's 10 % test notices depends on what "the signal energy of the
 # wheel-rail force" measures. Computed from the wavelet transform (Eq. 5), it cannot contain
 # the static load -- the wavelets have no DC -- so it is the energy of the dynamic force, which
