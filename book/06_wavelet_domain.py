@@ -266,11 +266,12 @@ plt.show()
 # column: the high scales need only a few ms), the wheel positions and the moving contact are
 # extended to the lead-in with the same formula $x_j(b) = x_j(0) + Vb$, and the system is at
 # rest there. The error this leaves is of the order of the tolerance times the scale's share
-# ({numref}`fig-wd-lead-in-check`: about 1e-6 here for the bump at 1e-3; about 1e-5 in the
+# ({numref}`fig-wd-lead-in-check`: about 1e-6 here for the bump at 1e-3; 1e-6 to 1e-5 in the
 # coupled runs of the next chapter). For the train, whose
-# wheels already ride the irregularity at $t = 0$, the exact coupling holds the wheel
-# displacement at its initial value through the lead-in (the quasi-static start of the
-# time-domain solvers).
+# wheels already ride the irregularity at $t = 0$, the train starts (as in the time-domain
+# solvers) in quasi-static equilibrium on $z_w(0)$: only the deviation $z_w(t) - z_w(0)$ is
+# transformed and integrated from rest, and the constant static response is added after the
+# inverse transform.
 #
 # ## Back to time: the discrete ICWT and a residual column
 #
