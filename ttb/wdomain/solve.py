@@ -382,20 +382,14 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
                     wkin[bi][2] = x_new[3 + bi]
         else:
             # paper: wheel-rail force history = W + ICWT of its transform (Eq. 3)
-            Pd_t = np.zeros((n_w, nt))
-            for bi, cols in enumerate(blocks):
-                Pd_t += np.real(np.einsum("s,jsk->jk", bank.weights[cols], wP[bi]))
-            F = W0[:, None] + Pd_t
+            def icwt(parts):  # Eq. 3 over the blocks: Re sum_s w_s W_s
+                return np.real(sum(np.einsum("s,jsk->jk", bank.weights[cols], p)
+                                   for cols, p in zip(blocks, parts, strict=True)))
+
+            zr, zrd, zrdd = (icwt([wk[c] for wk in wkin]) for c in range(3))
+            F = W0[:, None] + icwt(wP)
             if inertia == "implicit":
-                F = F - m_w * np.real(sum(np.einsum("s,jsk->jk", bank.weights[cols],
-                                                    wkin[bi][2])
-                                          for bi, cols in enumerate(blocks)))
-            zr = np.real(sum(np.einsum("s,jsk->jk", bank.weights[cols], wkin[bi][0])
-                             for bi, cols in enumerate(blocks)))
-            zrd = np.real(sum(np.einsum("s,jsk->jk", bank.weights[cols], wkin[bi][1])
-                              for bi, cols in enumerate(blocks)))
-            zrdd = np.real(sum(np.einsum("s,jsk->jk", bank.weights[cols], wkin[bi][2])
-                               for bi, cols in enumerate(blocks)))
+                F = F - m_w * zrdd
         # ---------------- convergence (Eq. 5 energy of the wheel-rail force, and strict)
         E = float(np.sum((F - W0[:, None]) ** 2) * dt)
         energy_history.append(E)
