@@ -393,7 +393,7 @@ def _cmd_simulate(args: argparse.Namespace, p: argparse.ArgumentParser) -> int:
     ]
     if "car1_acc" in r.signals:
         lines.append(f"peak car-body acceleration  {np.max(np.abs(r['car1_acc'])):.4e} m/s^2")
-    if args.method == "iteration":
+    if args.method in ("iteration", "cwt"):
         lines.append(f"iterations                  {info.get('iterations')} (converged: "
                      f"{info.get('converged')})")
     lines.append(f"wall time                   {info['wall_time']:.2f} s")
