@@ -121,43 +121,51 @@ def _residual_filter(bank: Bank, n_fft: int) -> NDArray:
     return 1.0 - H
 
 
-def transform(x: NDArray, bank: Bank, n_lead: int, n_tail: int, columns=None) -> NDArray:
+def transform(x: NDArray, bank: Bank, n_lead: int, n_tail: int, columns=None,
+              dtype=np.complex128) -> NDArray:
     """Wavelet-domain columns of real signals on the b-grid (lead-in, record).
 
     ``x`` (..., nt) is zero before the record and after it; the result ``(..., C, n_lead + nt)``
     holds the L1 CWT at the chosen columns (a contiguous range of bank indices; the residual
     column, if any, has index ``bank.n_scales``) for ``b`` from ``-n_lead dt`` to the record's
     end. The transform is a linear convolution: the periodic FFT length covers lead-in, record
-    and ``n_tail`` zeros (>= the longest wavelet's half-support), so nothing wraps around. The
-    scales go through :func:`ttb.cwt` (``boundary="periodic"``: for the bump, its exact pruned
-    inverse FFTs).
+    and ``n_tail`` zeros (>= the half-support of the block's widest wavelet), so nothing that
+    matters wraps around. The scales go through the bank of :func:`ttb.cwt` (``boundary=
+    "periodic"``; for the bump its exact pruned inverse FFTs), cropped to the b-grid as they
+    are computed (no padded-length intermediate). ``dtype`` complex64 halves the memory
+    (relative precision ~6e-8).
     """
-    from ttb.wavelets import cwt
+    from ttb.wavelets import _apply_bank
 
+    cdt = np.dtype(dtype)
+    if cdt not in (np.complex64, np.complex128):
+        raise ValueError(f"dtype={dtype!r} must be complex64 or complex128")
+    rdt = "float32" if cdt == np.complex64 else "float64"
     x = np.asarray(x, dtype=float)
     nt = x.shape[-1]
     nb = n_lead + nt
     n_fft = sfft.next_fast_len(nb + n_tail, real=True)
     cols = np.arange(bank.n_columns) if columns is None else np.asarray(columns, dtype=int)
-    if cols.size and np.any(np.diff(cols) != 1):
-        raise ValueError("columns must be a contiguous range of bank indices")
-    xp = np.zeros(x.shape[:-1] + (n_fft,))
+    if cols.size and (np.any(np.diff(cols) != 1) or cols[0] < 0
+                      or cols[-1] >= bank.n_columns):
+        raise ValueError(f"columns must be a contiguous range of bank indices in "
+                         f"[0, {bank.n_columns})")
+    xp = np.zeros(x.shape[:-1] + (n_fft,), dtype=rdt)
     xp[..., n_lead:nb] = x
-    out = np.empty(x.shape[:-1] + (cols.size, nb), dtype=np.complex128)
     sc = cols[cols < bank.n_scales]
+    parts = []
     if sc.size:
-        f_hi, f_lo = float(bank.freqs[sc[0]]), float(bank.freqs[sc[-1]])
-        if sc.size == 1:  # a one-scale grid: widen the range by less than one voice
-            f_lo = f_hi * 2.0 ** (-0.5 / bank.voices_per_octave)
-        W = cwt(xp, bank.fs, bank.wavelet, voices_per_octave=bank.voices_per_octave,
-                freq_range=(f_lo, f_hi), norm="l1", boundary="periodic")
-        if W.scales.size != sc.size or not np.allclose(W.scales, bank.scales[sc], rtol=1e-12):
-            raise RuntimeError("scale grid of the block does not match the bank")
-        out[..., : sc.size, :] = W.coefs[..., :nb]
+        key = (bank.fs, bank.wavelet, tuple(bank.scales[sc].tolist()), "l1", rdt)
+        W = _apply_bank(xp, key, n_fft, 0, nb, cdt, -1)
+        parts.append(W.copy() if W.base is not None else W)  # not a view of the padded array
     if cols.size > sc.size:  # the residual column
         R = _residual_filter(bank, n_fft)
-        out[..., sc.size, :] = sfft.irfft(sfft.rfft(xp, axis=-1) * R, n=n_fft, axis=-1)[..., :nb]
-    return out
+        res = sfft.irfft(sfft.rfft(xp, axis=-1, workers=-1) * R, n=n_fft, axis=-1,
+                         workers=-1)[..., None, :nb]
+        parts.append(res.astype(cdt))
+    if len(parts) == 1:
+        return parts[0]
+    return np.concatenate(parts, axis=-2)
 
 
 def to_banded_upper(A) -> NDArray:

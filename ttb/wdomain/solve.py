@@ -73,7 +73,7 @@ class CwtOptions:
     criterion: str = "strict"
     tol: float = 1e-4
     max_iter: int = 40
-    block_bytes: float = 256e6
+    block_bytes: float = 512e6
     anderson: int | None = None  # default: 8 for exact coupling with implicit inertia
     divergence_factor: float = 1e3
 
@@ -97,14 +97,14 @@ class CwtOptions:
 
 
 # ------------------------------------------------------------------------------------------
-def _columns_blocks(lead: NDArray, nt: int, m_in: int, budget: float) -> list[NDArray]:
-    """Consecutive column blocks whose forcing array (m_in, C_b, L_b + nt) fits the budget."""
+def _columns_blocks(lead: NDArray, nt: int, per_step: int, budget: float) -> list[NDArray]:
+    """Consecutive column blocks whose arrays (``per_step`` bytes per column and b-step) fit."""
     blocks: list[NDArray] = []
     cur: list[int] = []
     for c in range(lead.size):
         trial = cur + [c]
         L_b = int(lead[trial].max())
-        if cur and m_in * len(trial) * (L_b + nt) * 16 > budget:
+        if cur and per_step * len(trial) * (L_b + nt) > budget:
             blocks.append(np.array(cur))
             cur = [c]
         else:
@@ -190,6 +190,16 @@ class _Anderson:
 
 
 # ------------------------------------------------------------------------------------------
+def _lead_of_block(lead: NDArray, cols: NDArray) -> tuple[int, NDArray]:
+    L_b = int(lead[cols].max())
+    return L_b, (L_b - lead[cols]).astype(np.int64)
+
+
+def _icwt_sum(w: NDArray, W: NDArray) -> NDArray:
+    """``Re sum_s w_s W[..., s, :]`` (Eq. 3 over the columns of one block)."""
+    return np.real(np.einsum("s,...sk->...k", w, W))
+
+
 def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] | None = None,
               keep: tuple[str, ...] = ("bridge_midspan", "rail_mid", "sleeper_mid", "car1"),
               ) -> tuple[dict[str, Any], NDArray, dict[str, Any], dict[str, CWT]]:
@@ -203,6 +213,7 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
     opts = opts.validate()
     t_start = time.perf_counter()
     coupling, inertia = opts.coupling, opts.inertia
+    implicit = inertia == "implicit"
     residual = (coupling == "exact") if opts.residual is None else bool(opts.residual)
     dt, V, nt = prob.dt, prob.speed, prob.t.size
     beta, gamma = prob.beta, prob.gamma
@@ -213,11 +224,19 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
     lead = lead_in_steps(wav, bank.scales, dt, opts.lead_tol)
     if residual:
         lead = np.append(lead, lead.max())
-    n_tail = int(lead.max())
+    L_max = int(lead.max())
     n_w = prob.n_w
-    # contact on the record grid and on the widest b-grid
+    k_1, c_1, m_w, W0 = prob.k_1, prob.c_1, prob.m_w, prob.W
+    # contact on the record grid
     x_rec = prob.x_w
     d_rec, N_rec, Nx_rec, Nxx_rec = _interp_on(prob.rail_interpolation, x_rec)
+    on = d_rec.max(-1) >= 0
+    if on[:, 0].any():
+        back = float(x_rec[:, 0].max() - np.min(model.rail_x))
+        raise ValueError(
+            f"method='cwt' integrates along b from rest, so every wheel must be off the rail at "
+            f"t = 0; {int(on[:, 0].sum())} wheel(s) are on it: start the train more than "
+            f"{back:.2f} m further back (increase simulation.lead_in by that much)")
     rail_dofs = np.unique(d_rec[d_rec >= 0])
     if rail_dofs.size == 0:
         raise ValueError("no wheel reaches the rail in this record (t_end too short)")
@@ -229,7 +248,7 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
     probe_dofs = np.unique(np.concatenate([np.atleast_1d(d) for d, _ in prob.probes.values()]
                                           + [model.ballast_force_midspan.dofs]))
     probe_dofs = probe_dofs[probe_dofs >= 0]
-    ic_track = np.union1d(rail_dofs, probe_dofs)
+    ic_track = np.union1d(rail_dofs, probe_dofs) if coupling == "exact" else probe_dofs
     ic_col = np.full(n_tb, -1, np.int64)
     ic_col[ic_track] = np.arange(ic_track.size)
     T = sp.csr_matrix(prob.T)
@@ -243,152 +262,168 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
     train_probes["car1"] = (np.array([0]), np.array([1.0]))
     track_probes = {k: prob.probes[k] for k in ("bridge_midspan", "rail_mid", "sleeper_mid")
                     if k in prob.probes}
-    blocks = _columns_blocks(lead, nt, max(m_in, n_w), opts.block_bytes)
-    m_w = prob.m_w
-    W0 = prob.W
-    # irregularity and static load (inputs that do not change)
+    # column blocks: the arrays alive during one block, per column and b-step (bytes)
+    n_tf = t_forced.size
+    per_step = 16 * (max(n_tf, m_in) if coupling == "exact" else 5 * n_w + 2 * n_tf)
+    blocks = _columns_blocks(lead, nt, per_step, opts.block_bytes)
     z_ir, zd_ir, zdd_ir = prob.z_ir, prob.zd_ir, prob.zdd_ir
-    static_rail = _project(d_rec, N_rec, np.broadcast_to(W0[:, None], (n_w, nt)), col_of, m_in)
     from ttb.simulate import _train_initial
 
     u_static = _train_initial(prob)[n_tb:]
-    # iteration state (time domain): rail under the wheels
-    zr = np.zeros((n_w, nt))
-    zrd = np.zeros((n_w, nt))
-    zrdd = np.zeros((n_w, nt))
-    # paper coupling: wavelet-domain rail under the wheels per block (record part)
-    wkin: list[NDArray | None] = [None] * len(blocks)
+    depth = (8 if (coupling == "exact" and implicit) else 0) \
+        if opts.anderson is None else int(opts.anderson)
+    mixer = _Anderson(depth) if depth and coupling == "exact" else None
     history: list[float] = []
     energy_history: list[float] = []
     times: list[float] = []
     F_prev = E_prev = scale = None
     converged = False
     sc_store: dict[str, list] = {}
-    depth = (8 if (coupling == "exact" and inertia == "implicit") else 0) \
-        if opts.anderson is None else int(opts.anderson)
-    mixer = _Anderson(depth) if depth and coupling == "exact" else None
+    if coupling == "exact":
+        stepper = None
+        if implicit:
+            from ttb.coupling.monolithic import Stepper
+
+            stepper = Stepper(prob, "added_mass")
+        zr = np.zeros((n_w, nt))
+        zrd = np.zeros((n_w, nt))
+        zrdd = np.zeros((n_w, nt))
+    else:
+        # the moving points on the widest b-grid (the narrower blocks use its tail)
+        x_b = x_rec[:, :1] + V * dt * (np.arange(L_max + nt)[None, :] - L_max)
+        point_all = _interp_on(prob.rail_interpolation, x_b)
+        static_rail = _project(d_rec, N_rec, np.broadcast_to(W0[:, None], (n_w, nt)), col_of,
+                               m_in)
+        d0 = k_1 * (z_ir - z_ir[:, :1]) + c_1 * zd_ir  # the train's drive on the rigid rail
+        drive0 = np.concatenate([Tf @ d0, d0 + m_w * zdd_ir])
+        wdrive: list[NDArray | None] = [None] * len(blocks)  # k1 W[z_r] + c1 W[z_r'] (record)
+        wacc: list[NDArray | None] = [None] * len(blocks)  # lagged inertia: W[z_r'']
+        static: dict[str, Any] | None = None
     for it_ in range(1, opts.max_iter + 1):
         t_it = time.perf_counter()
-        last = False
-        # ---------------- train, along b, block by block
-        ut_t = np.zeros((3, n_t, nt))
-        susp = np.zeros((n_w, nt))
-        wP = [None] * len(blocks)  # paper: W-domain dynamic wheel force per block
-        z_w = z_ir + zr
-        zd_w = zd_ir + zrd
-        for bi, cols in enumerate(blocks):
-            L_b = int(lead[cols].max())
-            start = L_b - lead[cols]
-            if coupling == "exact":
-                # the deviation from the initial wheel position: the train starts in quasi-
-                # static equilibrium on z_w(0) (as the time-domain solvers), whose constant
-                # response u_static is added after the inverse transform
-                drive = prob.k_1 * (z_w - z_w[:, :1]) + prob.c_1 * zd_w
-                Wd = transform(drive, bank, L_b, n_tail, columns=cols)  # (n_w, C, nb)
-            else:
-                Wz = transform(z_ir - z_ir[:, :1], bank, L_b, n_tail, columns=cols)
-                Wzd = transform(zd_ir, bank, L_b, n_tail, columns=cols)
-                if wkin[bi] is not None:
-                    Wz[:, :, L_b:] += wkin[bi][0]
-                    Wzd[:, :, L_b:] += wkin[bi][1]
-                Wd = prob.k_1 * Wz + prob.c_1 * Wzd
-            C_b, nb_b = Wd.shape[1:]
-            forcing = (Tf @ Wd.reshape(n_w, -1)).reshape(t_forced.size, C_b, nb_b)
-            w_ic = bank.weights[cols]
-            res = integrate(Mt, Ct, Kt, dt, beta, gamma, forcing_dofs=t_forced,
-                            forcing=forcing, probes=train_probes, start=start,
-                            record_from=L_b, icwt_weights=w_ic,
-                            icwt_dofs=np.arange(n_t))
-            ut_t += res["icwt"][:, :, L_b:]
-            if coupling == "paper":
-                # W[P_susp] = c1 (W[T^T v] - W[z_w']) + k1 (W[T^T u] - W[z_w])  (record part)
-                Wu = np.stack([res["probes"][f"wheel{j}"][0] for j in range(n_w)])
-                Wv = np.stack([res["probes"][f"wheel{j}"][1] for j in range(n_w)])
-                Pd = prob.c_1 * (Wv - Wzd[:, :, L_b:]) + prob.k_1 * (Wu - Wz[:, :, L_b:])
-                Wzdd = transform(zdd_ir, bank, L_b, n_tail, columns=cols)[:, :, L_b:]
-                if inertia == "lagged" and wkin[bi] is not None:
-                    Wzdd = Wzdd + wkin[bi][2]
-                Pd = Pd - m_w * Wzdd
-                wP[bi] = Pd
-            if "car1" in keep:
-                sc_store.setdefault("car1", [None] * len(blocks))[bi] = res["probes"]["car1"][2]
-        ut_t[0] += u_static[:, None]
-        zb = T.T @ ut_t[0]
-        zbd = T.T @ ut_t[1]
-        susp = prob.c_1 * (zbd - zd_w) + prob.k_1 * (zb - z_w)
-        # ---------------- track-bridge, along b, block by block
-        implicit = inertia == "implicit"
         if coupling == "exact":
-            P_given = W0[:, None] + susp - m_w * zdd_ir - m_w * zrdd  # exact inertia (lagged)
-            F_rail = _project(d_rec, N_rec, P_given, col_of, m_in)
-        ic_out = np.zeros((3, ic_track.size, nt))
-        new_wkin: list[NDArray | None] = [None] * len(blocks)
-        need_kin = coupling == "paper" or implicit
-        for bi, cols in enumerate(blocks):
-            L_b = int(lead[cols].max())
-            start = L_b - lead[cols]
-            nb_b = L_b + nt
-            x_b = x_rec[:, :1] + V * dt * (np.arange(nb_b)[None, :] - L_b)
-            point = _interp_on(prob.rail_interpolation, x_b)
-            kw: dict[str, Any] = {"forcing_dofs": rail_dofs}
-            Q = np.zeros((n_w, cols.size, nb_b), np.complex128)
-            if coupling == "exact":
-                kw["forcing"] = transform(F_rail, bank, L_b, n_tail, columns=cols)
-                if implicit and wkin[bi] is not None:
-                    # defect correction: the implicit moving mass acts at x_j(b) (Eq. 10);
-                    # add back its lagged value so that the fixed point keeps only the exact
-                    # (time-domain) inertia in F_rail
-                    Q[:, :, L_b:] = m_w * wkin[bi][2]
-            else:
-                kw["forcing"] = transform(static_rail, bank, L_b, n_tail, columns=cols)
-                Q[:, :, L_b:] = wP[bi]
-            kw["point_forces"] = Q
-            if implicit:
-                from ttb.wdomain.moving_mass import integrate_moving_mass
-
-                res = integrate_moving_mass(
-                    prob.M, prob.C, prob.K, dt, beta, gamma, point=point, probes=track_probes,
-                    kinematics=need_kin, start=start, record_from=L_b,
-                    icwt_weights=bank.weights[cols], icwt_dofs=ic_track, V=V, m_w=m_w, **kw)
-            else:
-                res = integrate(prob.M, prob.C, prob.K, dt, beta, gamma, point=point,
-                                probes=track_probes, kinematics=need_kin, start=start,
+            # ---------------- train, along b, block by block
+            ut_t = np.zeros((3, n_t, nt))
+            z_w = z_ir + zr
+            zd_w = zd_ir + zrd
+            # the deviation from the initial wheel position: the train starts in quasi-static
+            # equilibrium on z_w(0) (as the time-domain solvers), whose constant response
+            # u_static is added after the inverse transform; the force on the train's DOFs is
+            # projected in time (W[T d] = T W[d]) and transformed
+            drive = Tf @ (k_1 * (z_w - z_w[:, :1]) + c_1 * zd_w)
+            for bi, cols in enumerate(blocks):
+                L_b, start = _lead_of_block(lead, cols)
+                forcing = transform(drive, bank, L_b, L_b, columns=cols)  # (n_tf, C, nb)
+                res = integrate(Mt, Ct, Kt, dt, beta, gamma, forcing_dofs=t_forced,
+                                forcing=forcing, probes=train_probes, start=start,
                                 record_from=L_b, icwt_weights=bank.weights[cols],
-                                icwt_dofs=ic_track, V=V, **kw)
-            ic_out += res["icwt"][:, :, L_b:]
-            if need_kin:
-                new_wkin[bi] = res["kin"].astype(np.complex64)
-            for k in keep:
-                if k in res["probes"]:
-                    sc_store.setdefault(k, [None] * len(blocks))[bi] = res["probes"][k]
-        old_wkin, wkin = wkin, new_wkin
-        # rail under the wheels, time domain
-        if coupling == "exact":
+                                icwt_dofs=np.arange(n_t))
+                del forcing
+                ut_t += res["icwt"][:, :, L_b:]
+                if "car1" in keep:
+                    sc_store.setdefault("car1", [None] * len(blocks))[bi] = \
+                        res["probes"]["car1"][2]
+                del res
+            ut_t[0] += u_static[:, None]
+            zb, zbd = T.T @ ut_t[0], T.T @ ut_t[1]
+            susp = c_1 * (zbd - zd_w) + k_1 * (zb - z_w)
+            # ---------------- track-bridge (LTI), along b, block by block
+            # the wheel-rail forces with the wheelset inertia of the current iterate, projected
+            # on the rail in time (exact), then transformed
+            F_rail = _project(d_rec, N_rec, W0[:, None] + susp - m_w * (zdd_ir + zrdd), col_of,
+                              m_in)
+            ic_out = np.zeros((3, ic_track.size, nt))
+            for bi, cols in enumerate(blocks):
+                L_b, start = _lead_of_block(lead, cols)
+                Wf = transform(F_rail, bank, L_b, L_b, columns=cols)
+                res = integrate(prob.M, prob.C, prob.K, dt, beta, gamma,
+                                forcing_dofs=rail_dofs, forcing=Wf, probes=track_probes,
+                                start=start, record_from=L_b,
+                                icwt_weights=bank.weights[cols], icwt_dofs=ic_track)
+                del Wf
+                ic_out += res["icwt"][:, :, L_b:]
+                for k in keep:
+                    if k in res["probes"]:
+                        sc_store.setdefault(k, [None] * len(blocks))[bi] = res["probes"][k]
+                del res
+            # rail under the wheels (time domain, convective terms included)
             u_r, v_r, a_r = (ic_out[c][ic_col[rail_dofs]] for c in range(3))
-            x_old = [zr, zrd, zrdd]
-            zr, zrd, zrdd = _gather(d_rec, N_rec, Nx_rec, Nxx_rec, u_r, v_r, a_r, col_of, V)
-            F = W0[:, None] + susp - m_w * (zdd_ir + zrdd)
-            if mixer is not None:
-                # the iterate is the rail under the wheels (and, with the implicit moving
-                # mass, its wavelet-domain acceleration of the defect correction)
-                g = [zr, zrd, zrdd]
-                if implicit:
-                    x_old += [(wk[2] if wk is not None else np.zeros_like(nw[2]))
-                              for wk, nw in zip(old_wkin, wkin, strict=True)]
-                    g += [nw[2].copy() for nw in wkin]
-                x_new = mixer.step(x_old, g)
-                zr, zrd, zrdd = x_new[:3]
-                for bi in range(len(x_new) - 3):
-                    wkin[bi][2] = x_new[3 + bi]
+            g = list(_gather(d_rec, N_rec, Nx_rec, Nxx_rec, u_r, v_r, a_r, col_of, V))
+            if implicit:
+                # Newton step on the wheelset inertia: the residual r = z~ - z of the rail
+                # under the wheels satisfies (I + m_w H d2/dt2) delta = r; its solution
+                # delta = r + e, e = H[-m_w (r'' + e'')], is the track with the moving added
+                # mass (time domain, exact) under the point forces -m_w r''
+                r2 = np.where(on, g[2] - zrdd, 0.0)
+                e = stepper.run(forces=-m_w * r2, record_kinematics=True)["kin"]
+                g = [g[c] + e[c] for c in range(3)]
+            F = W0[:, None] + susp - m_w * (zdd_ir + g[2])
+            x_new = mixer.step([zr, zrd, zrdd], g) if mixer is not None else g
+            zr, zrd, zrdd = x_new
         else:
-            # paper: wheel-rail force history = W + ICWT of its transform (Eq. 3)
-            def icwt(parts):  # Eq. 3 over the blocks: Re sum_s w_s W_s
-                return np.real(sum(np.einsum("s,jsk->jk", bank.weights[cols], p)
-                                   for cols, p in zip(blocks, parts, strict=True)))
-
-            zr, zrd, zrdd = (icwt([wk[c] for wk in wkin]) for c in range(3))
-            F = W0[:, None] + icwt(wP)
-            if inertia == "implicit":
+            # ---------------- paper coupling: every column independent (Eq. 10); train and
+            # track-bridge block by block, the wavelet-domain rail motion kept for the next
+            # iterate
+            ut_t = np.zeros((3, n_t, nt))
+            ic_out = np.zeros((3, ic_track.size, nt))
+            zkin = np.zeros((3, n_w, nt))
+            Fd = np.zeros((n_w, nt))
+            if static is None:
+                static = _paper_static(prob, bank, blocks, lead, nt, static_rail, rail_dofs,
+                                       point_all, L_max, track_probes, ic_track, keep, implicit,
+                                       k_1, c_1)
+            for bi, cols in enumerate(blocks):
+                L_b, start = _lead_of_block(lead, cols)
+                w_b = bank.weights[cols]
+                # train forcing W[T d0] + T (wavelet-domain rail motion of the last iterate)
+                base = transform(drive0, bank, L_b, L_b, columns=cols)  # (n_tf + n_w, C, nb)
+                forcing = base[:n_tf]
+                C_b, nb_b = forcing.shape[1:]
+                wd = static["wdrive"][bi] if wdrive[bi] is None else \
+                    static["wdrive"][bi] + wdrive[bi]
+                forcing[:, :, L_b:] += (Tf @ wd.reshape(n_w, -1)).reshape(n_tf, C_b, nb_b - L_b)
+                res = integrate(Mt, Ct, Kt, dt, beta, gamma, forcing_dofs=t_forced,
+                                forcing=forcing, probes=train_probes, start=start,
+                                record_from=L_b, icwt_weights=w_b, icwt_dofs=np.arange(n_t))
+                del forcing
+                ut_t += res["icwt"][:, :, L_b:]
+                if "car1" in keep:
+                    sc_store.setdefault("car1", [None] * len(blocks))[bi] = \
+                        res["probes"]["car1"][2]
+                # W[P_susp] = c1 (W[T^T v] - W[z_w']) + k1 (W[T^T u] - W[z_w]), with the wheelset
+                # inertia -m_w W[z_ir''] (and, lagged, -m_w W[z_r'']), record part
+                Q = np.zeros((n_w, C_b, nb_b), np.complex128)
+                for j in range(n_w):
+                    pj = res["probes"][f"wheel{j}"]
+                    Q[j, :, L_b:] = c_1 * pj[1] + k_1 * pj[0]
+                del res
+                Q[:, :, L_b:] -= wd + base[n_tf:, :, L_b:]
+                del wd, base
+                if not implicit and wacc[bi] is not None:
+                    Q[:, :, L_b:] -= m_w * wacc[bi]
+                Fd += _icwt_sum(w_b, Q[:, :, L_b:])
+                point = tuple(np.ascontiguousarray(a_[:, L_max - L_b:]) for a_ in point_all)
+                res = _track_paper(prob, point, Q, start, L_b, track_probes, ic_track, w_b,
+                                   implicit)
+                del Q, point
+                ic_out += res["icwt"][:, :, L_b:]
+                kin = res["kin"]
+                zkin += _icwt_sum(w_b, kin)
+                wdrive[bi] = (k_1 * kin[0] + c_1 * kin[1]).astype(np.complex64)
+                if not implicit:
+                    wacc[bi] = (kin[2] + static["kin2"][bi]).astype(np.complex64)
+                del kin
+                for k in keep:
+                    if k in res["probes"]:
+                        sc_store.setdefault(k, [None] * len(blocks))[bi] = \
+                            res["probes"][k] + static["probes"][k][bi]
+                del res
+            ic_out += static["icwt"]
+            zkin += static["zkin"]
+            zr, zrd, zrdd = zkin
+            # wheel-rail force history: W + ICWT of its transform (Eq. 3)
+            F = W0[:, None] + Fd
+            if implicit:
                 F = F - m_w * zrdd
         # ---------------- convergence (Eq. 5 energy of the wheel-rail force, and strict)
         E = float(np.sum((F - W0[:, None]) ** 2) * dt)
@@ -415,7 +450,7 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
         if opts.criterion == "paper_energy" and e_change < PAPER_ENERGY_TOL:
             converged = True
         F_prev, E_prev = F, E
-        if converged or last:
+        if converged:
             break
     if not converged:
         raise ConvergenceError(
@@ -426,7 +461,7 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
     pcols = ic_col[probe_dofs]
     out = {"probe_dofs": probe_dofs, "u": ic_out[0][pcols].T, "v": ic_out[1][pcols].T,
            "a": ic_out[2][pcols].T, "train": np.transpose(ut_t, (0, 2, 1)),
-           "interp": prob.rail_interpolation(prob.x_w), "on": d_rec.max(-1) >= 0}
+           "interp": prob.rail_interpolation(prob.x_w), "on": on}
     scal: dict[str, CWT] = {}
     freqs = bank.freqs
     for k, parts in sc_store.items():
@@ -446,8 +481,9 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
                            signal=np.zeros(nt))
     info = {"iterations": it_, "residual_history": history, "energy_history": energy_history,
             "converged": converged, "coupling": coupling, "inertia": inertia,
+            "inertia_treatment": _INERTIA_TREATMENT[(coupling, inertia)],
             "criterion": opts.criterion, "tol": opts.tol, "iteration_times": times,
-            "anderson_depth": depth,
+            "anderson_depth": depth if coupling == "exact" else 0,
             "wavelet": wav.name, "n_scales": bank.n_scales,
             "voices_per_octave": bank.voices_per_octave,
             "freq_range": (float(bank.freqs[-1]), float(bank.freqs[0])),
@@ -455,8 +491,70 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
             "lead_in_s": float(lead.max() * dt), "lead_in_steps": int(lead.max()),
             "lead_in_rule": f"{envelope_half_width(wav, opts.lead_tol):.1f} x scale "
                             f"(envelope < {opts.lead_tol:g} of its peak)",
+            "column_steps": int(np.sum(lead + nt)),
             "blocks": len(blocks), "wall_time_cwt": time.perf_counter() - t_start}
     return out, F, info, scal
+
+
+_INERTIA_TREATMENT = {
+    ("exact", "implicit"): "exact inertia of the current iterate in the rail force; Newton "
+                           "step with the time-domain moving added mass on the residual",
+    ("exact", "lagged"): "inertia of the previous iterate in the rail force (Eq. 18)",
+    ("paper", "implicit"): "moving added mass at x_j(b) inside the along-b integration",
+    ("paper", "lagged"): "W[z_w''] of the previous iterate in the wheel force (Eq. 18)",
+}
+
+
+def _track_paper(prob, point, Q, start, L_b, track_probes, ic_track, w_b, implicit,
+                 forcing=None, forcing_dofs=None):
+    """Track-bridge along b for one block of the paper coupling (moving points at x_j(b))."""
+    kw: dict[str, Any] = {}
+    if forcing is not None:
+        kw.update(forcing=forcing, forcing_dofs=forcing_dofs)
+    if Q is not None:
+        kw["point_forces"] = Q
+    if implicit:
+        from ttb.wdomain.moving_mass import integrate_moving_mass
+
+        return integrate_moving_mass(prob.M, prob.C, prob.K, prob.dt, prob.beta, prob.gamma,
+                                     point=point, probes=track_probes, kinematics=True,
+                                     start=start, record_from=L_b, icwt_weights=w_b,
+                                     icwt_dofs=ic_track, V=prob.speed, m_w=prob.m_w,
+                                     n_columns=start.size, **kw)
+    return integrate(prob.M, prob.C, prob.K, prob.dt, prob.beta, prob.gamma, point=point,
+                     probes=track_probes, kinematics=True, start=start, record_from=L_b,
+                     icwt_weights=w_b, icwt_dofs=ic_track, V=prob.speed,
+                     n_columns=start.size, **kw)
+
+
+def _paper_static(prob, bank, blocks, lead, nt, static_rail, rail_dofs, point_all, L_max,
+                  track_probes, ic_track, keep, implicit, k_1, c_1) -> dict[str, Any]:
+    """Response of the paper coupling's track-bridge to the static moving load (Eq. 33).
+
+    Transformed exactly and integrated once (the along-b system is linear and the static load
+    does not change between iterates); every later iterate adds these parts.
+    """
+    n_w = prob.n_w
+    st: dict[str, Any] = {"wdrive": [], "kin2": [], "icwt": np.zeros((3, ic_track.size, nt)),
+                          "zkin": np.zeros((3, n_w, nt)),
+                          "probes": {k: [] for k in track_probes if k in keep}}
+    for cols in blocks:
+        L_b, start = _lead_of_block(lead, cols)
+        w_b = bank.weights[cols]
+        Wf = transform(static_rail, bank, L_b, L_b, columns=cols)
+        point = tuple(np.ascontiguousarray(a_[:, L_max - L_b:]) for a_ in point_all)
+        res = _track_paper(prob, point, None, start, L_b, track_probes, ic_track, w_b,
+                           implicit, forcing=Wf, forcing_dofs=rail_dofs)
+        del Wf, point
+        kin = res["kin"]
+        st["icwt"] += res["icwt"][:, :, L_b:]
+        st["zkin"] += _icwt_sum(w_b, kin)
+        st["wdrive"].append((k_1 * kin[0] + c_1 * kin[1]).astype(np.complex64))
+        st["kin2"].append(None if implicit else kin[2].astype(np.complex64))
+        for k in st["probes"]:
+            st["probes"][k].append(res["probes"][k])
+        del res, kin
+    return st
 
 
 def bank_for(opts: CwtOptions, dt: float) -> Bank:
