@@ -478,7 +478,7 @@ assert e35["morlet"] < 1e-8 and e35["bump"] < 5e-3
 # | inverse transform | Eq. 3 (double integral) | single-integral sum on the log grid; exact coupling: plus a residual column |
 # | content outside the scales | not discussed | `coupling="paper"`: lost; `coupling="exact"`: residual column |
 # | moving contact | Eq. 10 approximation (Eqs. 32-33) | `coupling="paper"`: as written; `"exact"`: projection in time |
-# | wheelset inertia | lagged on the right-hand side (Eq. 18) | `inertia="lagged"` (paper) or `"implicit"` (moving added mass in the along-$b$ track solve) |
+# | wheelset inertia | lagged on the right-hand side (Eq. 18) | `inertia="lagged"` (paper) or `"implicit"`: with `coupling="paper"` a moving added mass at $x_j(b)$ in the along-$b$ track solve; with `"exact"` the inertia of the current iterate plus a Newton step on it (the time-domain track with the moving added mass applied to the residual) |
 # | convergence | wheel-force signal energy within 10 % | `criterion="paper_energy"` or `"strict"` (relative change of the force history, `tol`) |
 #
 # The verification chapter runs both couplings against the monolithic time-domain solution.

@@ -84,7 +84,8 @@ for v in (350.0, 585.0):
 #   both couplings converge with the paper's exchange of forces; with it, the paper's lagged
 #   inertia (`inertia="lagged"`) is the added-mass partition that the solution chapter found
 #   divergent in the time domain, and `inertia="implicit"` keeps the wheelset mass on the
-#   track side as a moving added mass inside the along-$b$ integration.
+#   track side: as a moving added mass inside the along-$b$ integration (paper's coupling), or
+#   by a Newton step with the time-domain moving-mass track (exact coupling).
 #
 # Each wavelet-domain run is compared with the monolithic solution **of the same model**
 # (with or without the wheelset inertia).
@@ -132,11 +133,18 @@ plt.show()
 #
 # With the wheelset inertia $-m_w \ddot z_w$ in Eq. 18, the paper's lagged exchange diverges in
 # the wavelet domain as in time (below, {numref}`fig-verif-residuals`). With
-# `inertia="implicit"` the wheelset mass rides on the rail as a moving added mass inside the
-# along-$b$ integration (`ttb.wdomain.moving_mass`); in the paper's coupling at $x_j(b)$
-# (Eq. 10 again), in the exact coupling with a defect correction that leaves the exact
-# time-domain inertia at the fixed point (with Anderson mixing, which removes the one unstable
-# mode of the plain correction). These runs stop at a strict tolerance of 1e-4. Note the
+# `inertia="implicit"`, in the paper's coupling the wheelset mass rides on the rail as a moving
+# added mass at $x_j(b)$ inside the along-$b$ integration (`ttb.wdomain.moving_mass`; Eq. 10
+# again). In the exact coupling the rail force carries the exact inertia of the current
+# iterate, and each iterate ends with a Newton step on it: the residual $r = \tilde z - z$ of
+# the rail motion under the wheels obeys $(I + m_w H\,\mathrm d^2/\mathrm dt^2)\,\delta = r$,
+# with $H$ the track's force-to-contact operator, and $\delta = r + e$ where $e$ is the response
+# of the time-domain track with the moving added mass to the point forces $-m_w \ddot r$ --
+# one run of the convergent time-domain track solve (`Stepper(..., "added_mass")`). That
+# operator is the one the along-$b$ solution represents exactly, so the step removes the
+# added-mass instability whole; what is left is the exchange of the suspension force, a
+# contraction.
+# These runs stop at the strict tolerance 1e-5, as the others. Note the
 # scale: glued to the 3.2 m rail elements of the published mesh, the wheelset mass makes the
 # bridge acceleration at 350 km/h about ten times larger than without it -- the mesh artefact
 # that the solution chapter's convergence study removes with 0.64 m elements.
@@ -193,15 +201,16 @@ for v in ("350", "585"):
 # motion is the 0.48 Hz bounce, below the bank, integrated along $b$ in the residual column
 # with the longest lead-in.
 #
-# **With the wheelset inertia (implicit moving mass).** The exact coupling converges in 4
-# (350 km/h) and 6 (585 km/h) iterations to the strict tolerance 1e-4 and meets the 2 % target
-# for the bridge mid-span acceleration (1.4 % and 0.9 % relative L2), with the car body and
-# the deflection within 0.2 % and 0.04 %; it is not as close as without the inertia. The
-# defect correction that keeps the exact inertia at the fixed point is stopped at 1e-4 here;
-# whether the remaining percent is that stopping point or the Eq. 10 moving mass that the
-# correction has to undo was not separated in these runs. The paper's coupling with the
-# implicit moving mass converges in 7 iterations and lands where it does without the inertia:
-# 12-15 % in the bridge acceleration, 27-61 % in the car body, the deflection mostly missing.
+# **With the wheelset inertia (implicit).** The exact coupling with the Newton step converges
+# in 7 iterations at both speeds, each gaining a factor 6-10, and lands as close to the
+# monolithic answer as without the inertia: 1.4e-6 and 1.2e-6 in the bridge mid-span
+# acceleration (350, 585 km/h), the deflection 2e-6, the car body a few 1e-4 -- again the
+# lead-in tolerance, not the coupling. (An earlier version of this solver kept the wheelset
+# mass at $x_j(b)$ inside the along-$b$ integration and corrected the difference to the exact
+# inertia by a defect correction with Anderson mixing; it stalled at 0.9-1.4 %.) The paper's
+# coupling with the implicit moving mass converges in 8 iterations and lands where it does
+# without the inertia: 12-15 % in the bridge acceleration, 27-61 % in the car body, the
+# deflection mostly missing.
 #
 # **Paper's coupling.** The bridge acceleration looks right to the eye
 # ({numref}`fig-verif-fig5-350`) -- correlation 0.99 -- but is 13-17 % off in relative L2; the
@@ -333,6 +342,10 @@ plt.show()
 # residual for residual (black dotted against the blue and red markers): it is the same
 # fixed-point map, exchanged through the transforms, and the transforms do not change its
 # contraction. With the inertia lagged, both domains diverge alike, the exact coupling fastest.
+# With the inertia implicit, the exact coupling (green) starts on the time-domain convergent
+# form's first residual and then contracts faster (a factor 6-10 per iterate against 4.5):
+# after the Newton step only the suspension exchange is left, and Anderson mixing accelerates
+# it.
 #
 # ## What "significant consistency" rests on
 #
@@ -349,8 +362,8 @@ plt.show()
 # 2. **The approximation Eq. 10** does not hold for the moving-contact projection
 #    ({numref}`fig-verif-eq10`): more than 100 % error for the dynamic force in every band.
 #    The exact coupling avoids it by applying the projection in the time domain, where it is
-#    exact; with it the wavelet-domain solution *is* the monolithic one to a few 1e-6
-#    (without the wheelset inertia; 1 % with it).
+#    exact; with it the wavelet-domain solution *is* the monolithic one to a few 1e-6, with
+#    or without the wheelset inertia.
 # 3. **The missing quasi-static content.** A bank of bump wavelets has no DC and nothing below
 #    its lowest scale; the paper's ICWT (Eq. 3) of the scales cannot return the bridge's
 #    deflection bowl or the car-body bounce. A residual (low-pass) channel, integrated along

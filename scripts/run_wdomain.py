@@ -59,13 +59,12 @@ CASES = {
                                 "mono_wi"),
     "cwt_exact_lagged_strict": ({"coupling": "exact", "inertia": "lagged", "max_iter": 8},
                                 "mono_wi"),
-    # implicit moving mass: exact coupling with its default Anderson mixing; tol 1e-4 (the
-    # setting the solver's docstring reports; the defect correction stalls near the lead-in
-    # tolerance)
-    "cwt_exact_implicit": ({"coupling": "exact", "inertia": "implicit", "tol": 1e-4,
-                            "max_iter": 20}, "mono_wi"),
-    "cwt_paper_implicit": ({"coupling": "paper", "inertia": "implicit", "tol": 1e-4,
-                            "max_iter": 20}, "mono_wi"),
+    # implicit wheelset inertia: exact coupling (Newton step with the time-domain moving added
+    # mass, Anderson mixing by default) and paper coupling (moving added mass at x_j(b))
+    "cwt_exact_implicit": ({"coupling": "exact", "inertia": "implicit", "max_iter": 20},
+                           "mono_wi"),
+    "cwt_paper_implicit": ({"coupling": "paper", "inertia": "implicit", "max_iter": 20},
+                           "mono_wi"),
 }
 
 

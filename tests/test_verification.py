@@ -117,12 +117,15 @@ def test_07_headline_exact_coupling_within_2_percent():
         if pa["status"] == "converged":
             assert pa["errors"]["bridge_midspan_disp"]["rel_l2"] > 0.5
         assert c["time_iteration"]["convergent"]["status"] == "converged"
-        # with the wheelset inertia: the paper's lagged exchange diverges, the implicit moving
-        # mass (exact coupling) converges and meets the same 2 % target
+        # with the wheelset inertia: the paper's lagged exchange diverges; the exact coupling
+        # with the Newton step on the inertia converges (at least 3x per iterate) to the
+        # monolithic answer as closely as without the inertia (the lead-in tolerance)
         assert c["cwt_paper_lagged_energy"]["status"] == "diverged"
-        imp = c.get("cwt_exact_implicit", {})
-        if imp.get("status") == "converged":
-            assert imp["errors"]["bridge_midspan_acc"]["rel_l2"] <= 0.02
+        imp = c["cwt_exact_implicit"]
+        assert imp["status"] == "converged" and imp["iterations"] <= 10
+        assert imp["errors"]["bridge_midspan_acc"]["rel_l2"] <= 1e-4
+        h = np.array(imp["residual_history"])
+        assert np.all(h[1:] < h[:-1] / 3)
 
 
 def test_make_figure_5_uses_stored_curves_or_results(short_mono):

@@ -23,15 +23,27 @@ motion under the wheels in the intersystem iteration of Fig. 4, starting from a 
 ``inertia``
     ``"lagged"``: the wheelset inertia ``-m_w z_w''`` of the previous iterate is part of the
     exchanged force (Eq. 18 as written): the partitioned added-mass scheme that diverges.
-    ``"implicit"``: the wheelset mass rides with the rail as a moving added mass inside the
-    along-b integration (:mod:`ttb.wdomain.moving_mass`); only the suspension force is
-    exchanged. With ``coupling="paper"`` the moving mass is applied at ``x_j(b)`` (Eq. 10, as
-    everything else); with ``coupling="exact"`` the difference between that and the exact
-    time-domain inertia is carried to the next iterate (defect correction), so the fixed point
-    is still exact. That plain defect correction has one unstable mode (growth about 6.5 per
-    iteration, measured at 350 km/h); Anderson mixing of depth 8 (``anderson``, default for
-    this combination) removes it: 4 iterations to 1e-4, bridge mid-span acceleration within
-    1.4 % of the monolithic answer (as-published model, 2-100 Hz, 6 voices).
+    ``"implicit"``, ``coupling="paper"``: the wheelset mass rides with the rail as a moving
+    added mass at ``x_j(b)`` inside the along-b integration (:mod:`ttb.wdomain.moving_mass`,
+    Eq. 10 as everything else in that coupling); only the suspension force is exchanged.
+    ``"implicit"``, ``coupling="exact"``: the rail force carries the exact inertia of the
+    current iterate, ``-m_w (z_ir'' + z_r'')``, and each iterate ends with a Newton step on it:
+    the residual ``r = z~ - z`` of the rail under the wheels (``z~`` from the along-b solution)
+    obeys ``(I + m_w H d^2/dt^2) delta = r`` with ``H`` the track's force-to-contact operator,
+    whose solution ``delta = r + e``, ``e = H[-m_w (r'' + e'')]``, is the time-domain track
+    with the moving added mass (:class:`ttb.coupling.monolithic.Stepper`, ``"added_mass"``)
+    under the point forces ``-m_w r''``. Since that operator equals the along-b one (the two
+    commute with the transform), the step removes the inertia coupling whole; what is left is
+    the train-track exchange of the suspension force, a contraction (about 5x per iterate).
+    The fixed point is the wavelet-domain solution itself (``delta = 0`` there). Anderson
+    mixing (``anderson``, default depth 8 for this combination, on the time-domain interface
+    only) saves an iterate or two. Measured (as-published model, 2-100 Hz, 6 voices,
+    350 km/h): 6 iterations to 1e-4, bridge mid-span acceleration within 2e-5 of the
+    monolithic answer.
+
+The integration along b starts from rest, so the train must be off the rail at ``t = 0``
+(checked). The static moving load of the paper coupling is transformed and integrated once
+(the along-b system is linear); its parts are added to every iterate.
 """
 
 from __future__ import annotations
