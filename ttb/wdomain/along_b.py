@@ -33,7 +33,6 @@ import numpy as np
 import scipy.fft as sfft
 import scipy.sparse as sp
 from numpy.typing import NDArray
-from scipy.linalg import cholesky_banded
 
 from ttb.errors import InstabilityError
 from ttb.wavelets import Bump, Wavelet, filter_bank
@@ -178,21 +177,6 @@ def to_banded_upper(A) -> NDArray:
     return ab
 
 
-def _factor(M, C, K, dt, beta, gamma):
-    S0 = sp.csr_matrix(M + gamma * dt * C + beta * dt * dt * K)
-    cb = cholesky_banded(to_banded_upper(S0), lower=False)  # S0 = U^T U
-    bw = cb.shape[0] - 1
-    n = S0.shape[0]
-    # transposed layout of ttb.coupling._kernel: ut[j, bw + i - j] = U[i, j], i = j - bw .. j-1
-    ut = np.zeros((n, bw + 1))
-    for d in range(1, bw + 1):  # once per band (set-up)
-        # U[j - d, j] = cb[bw - d, j]
-        ut[d:, bw - d] = cb[bw - d, d:]
-    ut[:, bw] = cb[bw]
-    rdiag = 1.0 / cb[bw]
-    return ut, rdiag, bw
-
-
 def _csr_rows(probes: dict | None, n: int):
     names = list(probes) if probes else []
     ptr = [0]
@@ -214,43 +198,68 @@ def integrate(M, C, K, dt: float, beta: float = 0.25, gamma: float = 0.5, *,
               forcing_dofs=None, forcing=None, point=None, point_forces=None, probes=None,
               kinematics: bool = False, icwt_weights=None, icwt_dofs=None, start=None,
               record_from: int = 0, V: float = 0.0, n_columns: int | None = None,
-              columns_per_group: int = 8) -> dict:
+              columns_per_group: int = 8, workers: int | None = None,
+              kin_components=(0, 1, 2), kin_dtype=np.complex128,
+              kin_icwt: bool = False) -> dict:
     """Newmark along b of ``M U'' + C U' + K U = W[F]`` for S complex columns, from rest.
+
+    The compiled engine is :mod:`ttb.wdomain._kernel` (shared with
+    :func:`ttb.wdomain.moving_mass.integrate_moving_mass`): one banded Cholesky factor of
+    ``S0 = M + gamma dt C + beta dt^2 K``, all columns of a thread the SIMD lanes of one
+    multi-right-hand-side sweep, one thread per block of columns.
 
     Parameters
     ----------
     M, C, K : sparse (n, n), symmetric, ``S0`` positive definite.
     dt, beta, gamma : step and Newmark parameters.
     forcing_dofs : (m,) int; forcing : (m, S, nb) complex
-        Transformed force at those DOFs.
+        Transformed force at those DOFs (complex64 is used as is, no copy).
     point : (dofs, N, N_x, N_xx), each (n_w, nb, 4); point_forces : (n_w, S, nb) complex
         Forces ``N^T Q`` at moving points (paper's Eq. 32); ``point`` also serves
         ``kinematics``.
     probes : dict name -> (dofs, weights)
         Outputs ``out["probes"][name]`` (3, S, nb - record_from): disp, vel, acc.
     kinematics : bool
-        ``out["kin"]`` (3, n_w, S, nb - record_from): ``N U``, ``N U' + V N_x U``,
-        ``N U'' + 2 V N_x U' + V^2 N_xx U`` at the points (Eq. 10 applied to ``z = N u``).
+        ``out["kin"]`` (len(kin_components), n_w, S, nb - record_from), components 0 ``N U``,
+        1 ``N U' + V N_x U``, 2 ``N U'' + 2 V N_x U' + V^2 N_xx U`` at the points (Eq. 10
+        applied to ``z = N u``).
     icwt_weights : (S,) complex; icwt_dofs : (k,) int
         ``out["icwt"]`` (3, k, nb): ``Re sum_s w_s U_s`` (the inverse transform, streamed).
     start : (S,) int
-        First step of each column (zero before).
+        First step of each column. A column is integrated from rest from the earliest
+        ``start`` of its group of ``columns_per_group`` consecutive columns (it is zero before
+        that step); ``columns_per_group=1`` gives every column its own start.
     record_from : int
         First step recorded in ``probes`` / ``kin``.
     columns_per_group : int
-        Columns integrated together by one thread (their real and imaginary parts are the
-        lanes of one multi-right-hand-side sweep).
+        Columns sharing the earliest start of their group (see ``start``), >= 1.
+    workers : int, optional
+        Threads (column blocks); default ``min(os.cpu_count(), max(1, S // 8))``.
+    kin_components, kin_dtype, kin_icwt
+        As in :func:`ttb.wdomain.moving_mass.integrate_moving_mass`: the stored components of
+        ``kin`` and its dtype (complex128 or complex64); ``kin_icwt=True`` adds
+        ``out["kin_icwt"]`` float (3, n_w, nb - record_from), the streamed ``Re sum_s w_s`` of
+        the three kinematic components per point (needs ``point`` and ``icwt_weights``).
 
     Returns
     -------
-    dict with "probes", "kin", "icwt", "names".
+    dict with "probes", "kin", "kin_icwt", "icwt", "names", "bandwidth".
     """
+    from ttb.wdomain import _kernel as kern
+    from ttb.wdomain.moving_mass import kin_options
+
+    def _c(a):  # complex64 kept as is, anything else complex128
+        a = np.asarray(a)
+        single = a.dtype in (np.complex64, np.float32)
+        return np.ascontiguousarray(a, dtype=np.complex64 if single else np.complex128)
+
     M, C, K = (sp.csr_matrix(A) for A in (M, C, K))
     n = M.shape[0]
     if not (dt > 0 and math.isfinite(dt)):
         raise ValueError(f"dt={dt!r} must be a positive number (s)")
+    comps, kdt = kin_options(kinematics, kin_components, kin_dtype, kin_icwt)
     if forcing is not None:
-        forcing = np.asarray(forcing, dtype=np.complex128)
+        forcing = _c(forcing)
         f_dofs = np.asarray(forcing_dofs, dtype=np.int64)
         if forcing.ndim != 3 or forcing.shape[0] != f_dofs.size:
             raise ValueError(f"forcing must have shape (len(forcing_dofs), S, nb); got "
@@ -262,7 +271,7 @@ def integrate(M, C, K, dt: float, beta: float = 0.25, gamma: float = 0.5, *,
         f_dofs = np.zeros(0, np.int64)
         S = nb = None
     if point_forces is not None:
-        point_forces = np.asarray(point_forces, dtype=np.complex128)
+        point_forces = _c(point_forces)
         if point is None:
             raise ValueError("point_forces need point=(dofs, N, N_x, N_xx)")
         S2, nb2 = point_forces.shape[1:]
@@ -274,68 +283,52 @@ def integrate(M, C, K, dt: float, beta: float = 0.25, gamma: float = 0.5, *,
         if n_columns is None or point is None:
             raise ValueError("give forcing and/or point_forces (or n_columns with point)")
         S, nb = int(n_columns), point[0].shape[1]
-    if forcing is None:
-        forcing = np.zeros((0, S, nb), np.complex128)
     if point is not None:
-        p_dofs, p_N, p_Nx, p_Nxx = (np.ascontiguousarray(a) for a in point)
-        p_dofs = p_dofs.astype(np.int64)
+        p_dofs = np.ascontiguousarray(point[0], dtype=np.int64)
+        p_N, p_Nx, p_Nxx = (np.ascontiguousarray(a, dtype=float) for a in point[1:])
         if p_dofs.shape[1] != nb:
             raise ValueError(f"point arrays must have nb = {nb} steps; got {p_dofs.shape}")
-    else:
-        p_dofs = np.zeros((0, nb, 4), np.int64)
-        p_N = p_Nx = p_Nxx = np.zeros((0, nb, 4))
-    if point_forces is None:
-        point_forces = np.zeros((0, S, nb), np.complex128)
-    if point_forces.shape[0] not in (0, p_dofs.shape[0]):
+    if point_forces is not None and point_forces.shape[0] not in (0, p_dofs.shape[0]):
         raise ValueError("point_forces must have one row per point")
-    if point_forces.shape[0] == 0:
-        pf_dofs = np.zeros((0, nb, 4), np.int64)
-        pf_N = np.zeros((0, nb, 4))
-    else:
-        pf_dofs, pf_N = p_dofs, p_N
+    if point_forces is not None and point_forces.shape[0] == 0:
+        point_forces = None
+    if (kinematics or kin_icwt) and point is None:
+        raise ValueError("kinematics=True / kin_icwt=True needs point=(dofs, N, N_x, N_xx)")
     start = np.zeros(S, np.int64) if start is None else np.asarray(start, np.int64)
     if start.shape != (S,) or start.min() < 0 or start.max() > nb:
         raise ValueError(f"start must have shape ({S},) with values in [0, {nb}]")
     if not (0 <= record_from <= nb):
         raise ValueError(f"record_from={record_from!r} must lie in [0, {nb}]")
-    ut, rdiag, bw = _factor(M, C, K, dt, beta, gamma)
-    CK = sp.hstack([C, K], format="csr")
-    names, pptr, pidx, pw = _csr_rows(probes, n)
-    nrec = nb - record_from
-    rec_probe = np.zeros((len(names), 3, S, nrec), np.complex128)
-    if kinematics:
-        if point is None:
-            raise ValueError("kinematics=True needs point=(dofs, N, N_x, N_xx)")
-        k_dofs, k_N, k_Nx, k_Nxx = p_dofs, p_N, p_Nx, p_Nxx
-        rec_kin = np.zeros((3, p_dofs.shape[0], S, nrec), np.complex128)
-    else:
-        k_dofs = np.zeros((0, nb, 4), np.int64)
-        k_N = k_Nx = k_Nxx = np.zeros((0, nb, 4))
-        rec_kin = np.zeros((3, 0, S, 0), np.complex128)
-    ic_dofs = np.zeros(0, np.int64) if icwt_dofs is None else np.asarray(icwt_dofs, np.int64)
-    icw = (np.zeros(S, np.complex128) if icwt_weights is None
-           else np.asarray(icwt_weights, np.complex128))
-    if icw.shape != (S,):
-        raise ValueError(f"icwt_weights must have shape ({S},)")
     cpg = int(columns_per_group)
-    n_groups = -(-S // cpg)
-    gstart = np.array([start[g * cpg:(g + 1) * cpg].min() for g in range(n_groups)],
-                      dtype=np.int64)
-    icwt_out = np.zeros((n_groups if ic_dofs.size else 1, 3, ic_dofs.size,
-                         nb if ic_dofs.size else 0))
-    status = np.full(n_groups, -1, np.int64)
-    from ttb.wdomain._lti_kernel import lti_kernel
-
-    lti_kernel(nb, float(dt), float(beta), float(gamma), CK.indptr.astype(np.int64),
-               CK.indices.astype(np.int64), CK.data.astype(float), n, ut, rdiag, gstart, cpg,
-               f_dofs, forcing, pf_dofs, pf_N, point_forces, pptr, pidx, pw, int(record_from),
-               rec_probe, k_N, k_Nx, k_Nxx, k_dofs, float(V), rec_kin, icw, ic_dofs, icwt_out,
-               status)
-    if (status >= 0).any():
-        g = int(np.argmax(status >= 0))
-        raise InstabilityError(f"integration along b blew up in columns {g * cpg}-"
-                               f"{min(S, (g + 1) * cpg) - 1} at step {int(status[g])}")
-    out = {"names": names, "probes": {nm: rec_probe[i] for i, nm in enumerate(names)},
-           "kin": rec_kin if kinematics else None,
-           "icwt": icwt_out.sum(axis=0) if ic_dofs.size else None, "bandwidth": bw}
+    if cpg < 1:
+        raise ValueError(f"columns_per_group={columns_per_group!r} must be >= 1")
+    g = np.arange(S) // cpg
+    eff = np.minimum.reduceat(start, np.arange(0, S, cpg))[g] if cpg > 1 else start
+    names, pptr, pidx, pw = _csr_rows(probes, n)
+    ic_dofs = np.zeros(0, np.int64) if icwt_dofs is None else np.asarray(icwt_dofs, np.int64)
+    icw = None if icwt_weights is None else np.asarray(icwt_weights, np.complex128)
+    if icw is not None and icw.shape != (S,):
+        raise ValueError(f"icwt_weights must have shape ({S},)")
+    if kin_icwt and icw is None:
+        raise ValueError("kin_icwt=True needs icwt_weights")
+    if workers is not None and int(workers) < 1:
+        raise ValueError(f"workers={workers!r} must be >= 1")
+    fac = kern.factor(M, C, K, dt, beta, gamma)
+    ct = None
+    if point is not None and (point_forces is not None or kinematics or kin_icwt):
+        ct = kern.prepare_contact(fac, p_dofs, p_N, p_Nx, p_Nxx, dt, beta, gamma, V, 0.0)
+    res = kern.run_columns(fac, float(dt), float(beta), float(gamma), S=S, nb=nb,
+                           forcing_dofs=f_dofs, forcing=forcing, contact=ct,
+                           point_forces=point_forces, implicit=False, V=float(V),
+                           probes=(pptr, pidx, pw), record_from=int(record_from),
+                           kin_components=comps, kin_dtype=kdt, kin_icwt=bool(kin_icwt),
+                           icwt_weights=icw, icwt_dofs=ic_dofs, start=np.ascontiguousarray(eff),
+                           workers=workers, threshold=1e150)
+    if res["bad"] is not None:
+        k, s = res["bad"]
+        raise InstabilityError(f"integration along b blew up in column {s} at step {k}",
+                               step=int(k), column=int(s))
+    out = {"names": names, "probes": {nm: res["probes"][i] for i, nm in enumerate(names)},
+           "kin": res["kin"], "kin_icwt": res["kin_icwt"],
+           "icwt": res["icwt"] if ic_dofs.size else None, "bandwidth": fac.bw}
     return out

@@ -25,9 +25,10 @@ a rank-``m`` term (``m`` wheels on the rail), solved by the Woodbury identity:
 
 ``lambda_j = Q_j - m_w z_j''`` being the contact forces. The capacitance matrix depends on the
 step only, never on the column: it is formed and inverted once per step, before the time loop,
-and applied to all columns. The correction ``S0^-1 N^T lambda`` is either a sum of columns of
-``S0^-1`` at the distinct contact DOFs (precomputed once, ``n x n_c``) or a second banded
-solve, whichever is cheaper at that step (crossover ``n_c`` = twice the half-bandwidth).
+and applied to all columns (:func:`ttb.wdomain._kernel.prepare_contact`, parallel over the
+steps; returned as ``out["contact"]`` so that a later call with the same ``point`` can skip it).
+The correction ``S0^-1 N^T lambda`` is a second banded solve whose forward sweep starts at the
+first contact DOF.
 
 A column is identically zero before its start step ``start[s]``: its state before that step
 is zero (``u = v = a = 0``) and ``start[s]`` is its first Newmark step, so the record equals a
@@ -35,8 +36,11 @@ run from rest on the data from ``start[s]`` on; no work is done on it before. Wi
 ``start = 0`` (default) the state before the first grid point is zero and the first grid point
 is already a Newmark step (the b-grid starts in a lead-in where the forcing is negligible).
 
-The time loop is compiled (:mod:`ttb.wdomain._mm_kernel`, numba, no GIL); the columns are
-split into blocks balanced by their number of active steps, one thread per block.
+The time loop is the compiled engine :mod:`ttb.wdomain._kernel` shared with
+:func:`ttb.wdomain.along_b.integrate` (numba, explicit SIMD vectors, no GIL): the columns are
+split into blocks balanced by their number of active steps, one thread per block, all of a
+block's columns the lanes of one multi-right-hand-side sweep (layout, sweeps and tiling are
+described there). ``m_w = 0`` is the LTI system driven by ``N^T Q``.
 
 References
 ----------
@@ -47,24 +51,16 @@ References
 from __future__ import annotations
 
 import math
-import os
-from collections.abc import Mapping
-from concurrent.futures import ThreadPoolExecutor
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
-from scipy.linalg import cho_solve_banded, cholesky_banded
 
 from ttb.errors import InstabilityError
-from ttb.track_bridge import to_banded
 
 __all__ = ["integrate_moving_mass", "benchmark"]
-
-# Distinct contact DOFs below which the Woodbury correction uses the columns of S0^-1
-# (cost n_c n per column) rather than a second banded solve (cost ~4 b n); None: 2 b.
-_CROSSOVER: int | None = None
 
 
 def _int_array(x: Any, name: str, ndim: int) -> NDArray[np.int64]:
@@ -75,13 +71,11 @@ def _int_array(x: Any, name: str, ndim: int) -> NDArray[np.int64]:
     return np.ascontiguousarray(a, dtype=np.int64)
 
 
-def _finite_sum(a: NDArray) -> bool:
-    """Cheap finiteness test of a large array (one pass, no temporary)."""
-    return bool(np.isfinite(np.add.reduce(a.ravel()))) if a.size else True
+def _complex3(x: Any, name: str, shape: tuple[int, int | None, int | None]) -> NDArray:
+    """C-contiguous complex128 or (kept as is, no copy) complex64 array of that shape.
 
-
-def _complex3(x: Any, name: str, shape: tuple[int, int | None, int | None]
-              ) -> NDArray[np.complex128]:
+    Finiteness is checked by the kernel as it reads the values (no extra pass).
+    """
     a = np.asarray(x)
     if a.ndim != 3 or a.shape[0] != shape[0] or any(
             s is not None and a.shape[i] != s for i, s in enumerate(shape)):
@@ -91,10 +85,8 @@ def _complex3(x: Any, name: str, shape: tuple[int, int | None, int | None]
     if not (np.issubdtype(a.dtype, np.complexfloating) or np.issubdtype(a.dtype, np.floating)
             or np.issubdtype(a.dtype, np.integer)):
         raise ValueError(f"{name} must be numeric, got dtype {a.dtype}")
-    a = np.ascontiguousarray(a, dtype=np.complex128)
-    if not _finite_sum(a.view(np.float64)):
-        raise ValueError(f"{name} must be finite")
-    return a
+    single = a.dtype in (np.complex64, np.float32, np.float16)
+    return np.ascontiguousarray(a, dtype=np.complex64 if single else np.complex128)
 
 
 def _csr(A: Any, name: str, n: int | None) -> sp.csr_matrix:
@@ -109,6 +101,23 @@ def _csr(A: Any, name: str, n: int | None) -> sp.csr_matrix:
     if not np.all(np.isfinite(A.data)):
         raise ValueError(f"{name} must be finite")
     return A
+
+
+def kin_options(kinematics: bool, kin_components: Sequence[int], kin_dtype: Any,
+                kin_icwt: bool) -> tuple[tuple[int, ...] | None, np.dtype]:
+    """Validated ``kin_components`` (None if ``kin`` is not stored) and ``kin_dtype``."""
+    try:
+        comps = tuple(int(c) for c in kin_components)
+    except TypeError:
+        raise ValueError(f"kin_components must be a sequence of 0, 1, 2, got "
+                         f"{kin_components!r}") from None
+    if not comps or len(set(comps)) != len(comps) or not set(comps) <= {0, 1, 2}:
+        raise ValueError(f"kin_components must be distinct values among (0, 1, 2), got "
+                         f"{kin_components!r}")
+    kdt = np.dtype(kin_dtype)
+    if kdt not in (np.complex64, np.complex128):
+        raise ValueError(f"kin_dtype must be complex64 or complex128, got {kin_dtype!r}")
+    return (comps if kinematics else None), kdt
 
 
 def integrate_moving_mass(
@@ -133,6 +142,10 @@ def integrate_moving_mass(
     record_from: int = 0,
     n_columns: int | None = None,
     workers: int | None = None,
+    kin_components: Sequence[int] = (0, 1, 2),
+    kin_dtype: Any = np.complex128,
+    kin_icwt: bool = False,
+    contact: Any = None,
 ) -> dict[str, Any]:
     """Newmark along ``b`` of ``S`` wavelet-domain columns with a moving added mass.
 
@@ -156,20 +169,21 @@ def integrate_moving_mass(
     forcing_dofs : int (m_in,), optional
         DOFs of the dense forcing.
     forcing : complex (m_in, S, nb), optional
-        Wavelet-domain force at ``forcing_dofs``.
+        Wavelet-domain force at ``forcing_dofs``; complex64 is used as is (no copy).
     point : tuple (dofs, N, N_x, N_xx), each (n_w, nb, 4), optional
         Rail interpolation at the wheel positions ``x_w(b)`` (dof -1: none; a wheel without
         any DOF is off the rail). Needed by ``point_forces``, ``m_w > 0`` and ``kinematics``.
     point_forces : complex (n_w, S, nb), optional
         Wheel forces ``Q`` applied as ``N^T Q`` (Eq. 32), i.e. everything but the implicit
-        ``-m_w z''`` (in the time-domain analogue: ``W - m_w z_ir'' +`` suspension force).
+        ``-m_w z''`` (in the time-domain analogue: ``W - m_w z_ir'' +`` suspension force);
+        complex64 is used as is.
     probes : dict name -> (dofs (k,), weights (k,)), optional
         Signals ``weights @ U[dofs]``; ``out["probes"][name]`` complex (3, S, nb - record_from):
         disp, vel, acc.
     kinematics : bool
-        Also return ``out["kin"]`` complex (3, n_w, S, nb - record_from): the rail under each
-        wheel, ``N U``, ``N U' + V N_x U``, ``N U'' + 2 V N_x U' + V^2 N_xx U`` (zero off the
-        rail).
+        Also return ``out["kin"]`` (len(kin_components), n_w, S, nb - record_from): the rail
+        under each wheel, component 0 ``N U``, 1 ``N U' + V N_x U``, 2 ``N U'' + 2 V N_x U' +
+        V^2 N_xx U`` (zero off the rail).
     icwt_weights : complex (S,), optional, with icwt_dofs : int (k,)
         Streamed real sums ``Re(sum_s w_s U[d, s])`` for u, v, a at the DOFs ``d``:
         ``out["icwt"]`` float (3, k, nb), without storing ``U``.
@@ -186,24 +200,39 @@ def integrate_moving_mass(
         Number of columns ``S`` when neither ``forcing`` nor ``point_forces`` is given (the
         response is then zero; for interface symmetry with :func:`ttb.wdomain.along_b.integrate`).
     workers : int, optional
-        Threads (column blocks); default ``min(os.cpu_count(), S)``.
+        Threads (column blocks); default ``min(os.cpu_count(), max(1, S // 8))`` (a thread
+        runs its sweeps efficiently from about 8 columns on).
+    kin_components : sequence of distinct ints in (0, 1, 2)
+        The components of ``out["kin"]``, in this order (default all three).
+    kin_dtype : complex128 (default) or complex64
+        dtype of ``out["kin"]``.
+    kin_icwt : bool
+        Also return ``out["kin_icwt"]`` float (3, n_w, nb - record_from): the streamed
+        ``Re sum_s w_s`` (``icwt_weights``) of the three kinematic components of every wheel,
+        whether or not ``kin`` is stored. Needs ``point`` and ``icwt_weights``.
+    contact : optional
+        ``out["contact"]`` of an earlier call with the same ``M, C, K, dt, beta, gamma``,
+        ``point``, ``m_w`` and ``V``, or its ``.tail(nb)`` (the same b-grid without its first
+        steps): the per-step contact data (active wheels, Woodbury rows, capacitance inverses)
+        are then not recomputed. Only the scalars and sizes are checked, not ``point`` itself.
 
     Returns
     -------
-    dict with ``"probes"`` (dict of complex (3, S, nb - record_from)), ``"kin"`` (complex
-    (3, n_w, S, nb - record_from) or None), ``"icwt"`` (float (3, k, nb) or None),
-    ``"names"`` (probe names), ``"icwt_dofs"``, ``"start"`` (S,), ``"S"``, ``"nb"``,
-    ``"bandwidth"`` (half-bandwidth of ``S0``).
+    dict with ``"probes"`` (dict of complex (3, S, nb - record_from)), ``"kin"`` (or None),
+    ``"kin_icwt"`` (or None), ``"icwt"`` (float (3, k, nb) or None), ``"names"`` (probe
+    names), ``"icwt_dofs"``, ``"start"`` (S,), ``"S"``, ``"nb"``, ``"bandwidth"`` (half-bandwidth
+    of ``S0``), ``"contact"`` (the contact data, None without ``point``).
 
     Raises
     ------
     ValueError
-        Bad shapes or values (before any computation).
+        Bad shapes or values (before any computation); a non-finite value of ``forcing`` or
+        ``point_forces`` (from a column's start on) is detected as the kernel reads it.
     InstabilityError
         The state became non-finite or exploded (``|U| > 1e20``); ``diagnostics["step"]`` is
         the first such step.
     """
-    from ttb.wdomain import _mm_kernel as kern
+    from ttb.wdomain import _kernel as kern
 
     # ------------------------------------------------------------ validation
     for name, val in (("dt", dt), ("beta", beta), ("gamma", gamma), ("m_w", m_w), ("V", V)):
@@ -222,15 +251,19 @@ def integrate_moving_mass(
     Cc = _csr(C, "C", n)
     if (forcing is None) != (forcing_dofs is None):
         raise ValueError("forcing and forcing_dofs must be given together")
-    if (point_forces is not None or m_w > 0 or kinematics) and point is None:
-        raise ValueError("point (dofs, N, N_x, N_xx) is required with point_forces, m_w > 0 "
-                         "or kinematics=True")
+    if (point_forces is not None or m_w > 0 or kinematics or kin_icwt) and point is None:
+        raise ValueError("point (dofs, N, N_x, N_xx) is required with point_forces, m_w > 0, "
+                         "kinematics=True or kin_icwt=True")
     if (icwt_weights is None) != (icwt_dofs is None):
         raise ValueError("icwt_weights and icwt_dofs must be given together")
+    if kin_icwt and icwt_weights is None:
+        raise ValueError("kin_icwt=True needs icwt_weights (and icwt_dofs, possibly empty)")
+    comps, kdt = kin_options(kinematics, kin_components, kin_dtype, kin_icwt)
     if forcing is None and point_forces is None and (n_columns is None or point is None):
         raise ValueError("give forcing (with forcing_dofs) and/or point_forces (they set the "
                          "number of columns S and of steps nb), or n_columns with point")
     S = nb = None
+    F = Q = None
     if forcing is not None:
         fd = _int_array(forcing_dofs, "forcing_dofs", 1)
         if fd.size and (fd.min() < 0 or fd.max() >= n):
@@ -272,7 +305,6 @@ def integrate_moving_mass(
     if not isinstance(record_from, (int, np.integer)) or not 0 <= record_from <= nb:
         raise ValueError(f"record_from must be an integer in [0, {nb}], got {record_from!r}")
     record_from = int(record_from)
-    nrec = nb - record_from
     if S == 0 or nb == 0:
         raise ValueError(f"need at least one column and one step, got S={S}, nb={nb}")
     if start is None:
@@ -285,11 +317,8 @@ def integrate_moving_mass(
                                                      if st.size else ""))
     probes = {} if probes is None else dict(probes)
     pnames = list(probes)
-    kmax = max([1] + [np.size(d) for d, _ in probes.values()])
-    pdofs = np.zeros((len(pnames), kmax), dtype=np.int64)
-    pwts = np.zeros((len(pnames), kmax))
-    pk = np.zeros(len(pnames), dtype=np.int64)
-    for i, nm in enumerate(pnames):
+    pptr, pidx, pwts = [0], [], []
+    for nm in pnames:
         try:
             d, w = probes[nm]
         except (TypeError, ValueError):
@@ -302,7 +331,10 @@ def integrate_moving_mass(
         if d.size and (d.min() < 0 or d.max() >= n):
             raise ValueError(f"probes[{nm!r}] dofs must lie in [0, {n}), got range "
                              f"[{d.min()}, {d.max()}]")
-        pdofs[i, :d.size], pwts[i, :d.size], pk[i] = d, w, d.size
+        pidx += d.tolist()
+        pwts += w.tolist()
+        pptr.append(len(pidx))
+    csr = (np.array(pptr, np.int64), np.array(pidx, np.int64), np.array(pwts, float))
     if icwt_dofs is not None:
         idofs = _int_array(icwt_dofs, "icwt_dofs", 1)
         if idofs.size and (idofs.min() < 0 or idofs.max() >= n):
@@ -311,116 +343,51 @@ def integrate_moving_mass(
         iwc = np.asarray(icwt_weights)
         if iwc.shape != (S,) or not np.all(np.isfinite(iwc)):
             raise ValueError(f"icwt_weights must be finite with shape ({S},), got {iwc.shape}")
-        iw = np.ascontiguousarray(np.stack([iwc.real, iwc.imag], axis=1), dtype=float)
     else:
         idofs = np.zeros(0, dtype=np.int64)
-        iw = np.zeros((S, 2))
-    if workers is None:
-        workers = os.cpu_count() or 1
-    if int(workers) < 1:
+        iwc = None
+    if workers is not None and int(workers) < 1:
         raise ValueError(f"workers must be >= 1, got {workers!r}")
-    workers = min(int(workers), S)
 
     # ------------------------------------------------------------ constant base
     S0 = sp.csr_matrix(Mc + (gamma * dt) * Cc + (beta * dt**2) * Kc)
     if abs(S0 - S0.T).max() > 1e-12 * max(abs(S0).max(), 1e-300):
         raise ValueError("M + gamma dt C + beta dt^2 K must be symmetric")
     try:
-        cb = cholesky_banded(to_banded(S0), lower=False)
+        fac = kern.factor(Mc, Cc, Kc, dt, beta, gamma)
     except np.linalg.LinAlgError:
         raise ValueError("M + gamma dt C + beta dt^2 K must be positive definite") from None
-    bw = cb.shape[0] - 1
-    lf = np.ascontiguousarray(cb[:bw].T)  # lf[j, kk] = U[j - bw + kk, j]
-    lf[np.arange(n)[:, None] + np.arange(bw)[None, :] < bw] = 0.0
-    lb = np.zeros((n, bw))  # lb[j, t] = U[j, j + 1 + t]
-    for t in range(1, bw + 1):  # once per band
-        lb[: n - t, t - 1] = cb[bw - t, t:]
-    rdiag = 1.0 / cb[-1]
-    pat = sp.csr_matrix((abs(Cc) + abs(Kc)) != 0)  # union pattern of C and K
-    pat.sort_indices()
-    rows = np.repeat(np.arange(n), np.diff(pat.indptr))
-    cv = np.asarray(Cc[rows, pat.indices]).ravel() if pat.nnz else np.zeros(0)
-    kv = np.asarray(Kc[rows, pat.indices]).ravel() if pat.nnz else np.zeros(0)
-    rp = pat.indptr.astype(np.int64)
-    ci = pat.indices.astype(np.int64)
 
     # ------------------------------------------------------------ contact data
-    implicit = m_w > 0
-    if point is not None:
-        used = np.unique(pdof[pdof >= 0])
-        cidx = np.zeros(n, dtype=np.int64)
-        cidx[used] = np.arange(used.size)
-        if implicit and used.size:
-            E = np.zeros((n, used.size))
-            E[used, np.arange(used.size)] = 1.0
-            Gc = np.ascontiguousarray(cho_solve_banded((cb, False), E))
+    ct = None
+    if point is not None and (Q is not None or m_w > 0 or kinematics or kin_icwt):
+        key = kern.contact_key(fac, dt, beta, gamma, V, m_w, n_w, nb)
+        if contact is not None:
+            if not isinstance(contact, kern.Contact) or contact.key != key:
+                raise ValueError("contact does not match this call (it must be out['contact'] "
+                                 "of a call with the same matrices, dt, beta, gamma, m_w, V "
+                                 "and point, or its .tail(nb))")
+            ct = contact
         else:
-            Gc = np.zeros((n, 1))
-        mk, wid, D, Nn, Nx, Nxx, R, Av, Au, capinv, nu, uc, umap = kern.prepare_contact(
-            pdof, pw_[0], pw_[1], pw_[2], Gc, cidx, dt, beta, gamma, V, m_w)
-        has_point = point_forces is not None or implicit or kinematics
-    else:
-        z3i = np.zeros((1, 1, 4), dtype=np.int64)
-        z3 = np.zeros((1, 1, 4))
-        mk, wid, D, Nn, Nx, Nxx, R, Av, Au = (np.zeros(1, np.int64), np.zeros((1, 1), np.int64),
-                                              z3i, z3, z3, z3, z3, z3, z3)
-        capinv, nu, uc, umap = (np.zeros((1, 1, 1)), np.zeros(1, np.int64),
-                                np.zeros((1, 4), np.int64), z3i)
-        Gc = np.zeros((n, 1))
-        has_point = False
-    has_q = point_forces is not None
-    Qv = Q.view(np.float64) if has_q else np.zeros((1, 1, 2))
-    fv = F.view(np.float64) if forcing is not None else np.zeros((0, 1, 2))
+            ct = kern.prepare_contact(fac, pdof, pw_[0], pw_[1], pw_[2], dt, beta, gamma, V, m_w)
 
-    # ------------------------------------------------------------ outputs
-    out_p = np.zeros((len(pnames), 3, S, nrec), dtype=np.complex128)
-    kin = np.zeros((3, n_w, S, nrec), dtype=np.complex128) if kinematics else \
-        np.zeros((3, 1, 1, 1), dtype=np.complex128)
-    out_pv = out_p.view(np.float64)
-    kinv = kin.view(np.float64)
-
-    # ------------------------------------------------------------ column blocks
-    work = nb - st
-    order = np.argsort(-work, kind="stable")
-    load = np.zeros(workers)
-    blocks: list[list[int]] = [[] for _ in range(workers)]
-    for s in order:  # longest-processing-time-first assignment
-        b = int(np.argmin(load))
-        blocks[b].append(int(s))
-        load[b] += work[s]
-    blocks = [b for b in blocks if b]
-    ipart = [np.zeros((3, idofs.size, nb)) for _ in blocks]
-    crossover = 2 * bw if _CROSSOVER is None else int(_CROSSOVER)
-
-    def run(ib: int) -> int:
-        cols = np.array(sorted(blocks[ib], key=lambda s: (st[s], s)), dtype=np.int64)
-        return kern.run_block(cols, np.ascontiguousarray(st[cols]), nb, dt, beta, gamma, V,
-                              implicit, crossover, rp, ci, cv, kv, lf, lb, rdiag,
-                              fd, fv, forcing is not None, Qv, has_q, has_point,
-                              mk, wid, D, Nn, Nx, Nxx, R, Av, Au, capinv, nu, uc, umap, Gc,
-                              pdofs, pwts, pk, record_from, out_pv, bool(kinematics), kinv,
-                              iw, idofs, ipart[ib])
-
-    if len(blocks) == 1:
-        bad = [run(0)]
-    else:
-        with ThreadPoolExecutor(max_workers=len(blocks)) as ex:
-            bad = list(ex.map(run, range(len(blocks))))
-    bad = [b for b in bad if b >= 0]
-    if bad:
-        k = min(bad)
+    # ------------------------------------------------------------ integration
+    res = kern.run_columns(fac, dt, beta, gamma, S=S, nb=nb, forcing_dofs=fd, forcing=F,
+                           contact=ct, point_forces=Q, implicit=m_w > 0, V=V, probes=csr,
+                           record_from=record_from, kin_components=comps, kin_dtype=kdt,
+                           kin_icwt=bool(kin_icwt), icwt_weights=iwc, icwt_dofs=idofs,
+                           start=st, workers=workers, threshold=1e20)
+    if res["bad"] is not None:
+        k = res["bad"][0]
         raise InstabilityError(
             f"integration along b blew up at step {k} of {nb} (non-finite or |U| > 1e20; "
             f"beta={beta}, gamma={gamma}, dt={dt}, m_w={m_w}, V={V})",
-            step=int(k), beta=beta, gamma=gamma, dt=dt, m_w=m_w, V=V)
-    icwt = None
-    if icwt_dofs is not None:
-        icwt = ipart[0]
-        for p in ipart[1:]:
-            icwt += p
-    return {"probes": {nm: out_p[i] for i, nm in enumerate(pnames)},
-            "kin": kin if kinematics else None, "icwt": icwt, "icwt_dofs": idofs,
-            "names": pnames, "start": st, "S": int(S), "nb": int(nb), "bandwidth": int(bw)}
+            step=int(k), column=int(res["bad"][1]), beta=beta, gamma=gamma, dt=dt, m_w=m_w,
+            V=V)
+    return {"probes": {nm: res["probes"][i] for i, nm in enumerate(pnames)},
+            "kin": res["kin"], "kin_icwt": res["kin_icwt"], "icwt": res["icwt"],
+            "icwt_dofs": idofs, "names": pnames, "start": st, "S": int(S), "nb": int(nb),
+            "bandwidth": int(fac.bw), "contact": ct}
 
 
 def benchmark(S: int = 100, nb: int = 10000, speed_kmh: float = 350.0,

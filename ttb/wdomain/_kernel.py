@@ -1,0 +1,1197 @@
+"""The compiled engine of the Newmark integration along b (all columns of a block at once).
+
+Used by :func:`ttb.wdomain.along_b.integrate` (LTI) and
+:func:`ttb.wdomain.moving_mass.integrate_moving_mass` (LTI or with a moving added mass); it
+replaces the former ``_lti_kernel`` and ``_mm_kernel``, which duplicated their banded sweeps.
+
+Problem
+-------
+For ``S`` complex columns (wavelet scales), from rest at a per-column first step ``start[s]``,
+average-acceleration (or any ``beta, gamma``) Newmark on a uniform grid of step ``dt``::
+
+    S0 a_{k+1} = f_{k+1} - C v~ - K u~,      S0 = M + gamma dt C + beta dt^2 K,
+    v~ = v_k + (1 - gamma) dt a_k,           u~ = u_k + dt v_k + (1/2 - beta) dt^2 a_k,
+    v_{k+1} = v~ + gamma dt a_{k+1},         u_{k+1} = u~ + beta dt^2 a_{k+1},
+
+with one banded Cholesky factor ``S0 = U^T U`` for all columns and steps. The moving added mass
+(``implicit``) adds a rank-``m`` term per step, solved by the Woodbury identity (see
+:mod:`ttb.wdomain.moving_mass`): ``y0 = S0^-1 r``, ``lambda = capinv (b - R y0)``,
+``a = y0 + S0^-1 N^T lambda``; the step-only data (active wheels, weights, capacitance inverses)
+are prepared once per call, in parallel over the steps (:func:`prepare_contact`), and can be
+reused by a later call (:class:`Contact`).
+
+Layout
+------
+A thread integrates a block of ``L`` columns; column ``l`` is the pair of real lanes ``2 l``
+(real part) and ``2 l + 1`` (imaginary part), since every matrix is real. The state is one flat
+array ``X`` of three planes ``u, v, a``, each ``n`` rows of ``Ws`` lanes (row stride a multiple of
+8 lanes); row ``i`` of plane ``p`` starts at ``(p n + i) Ws``. Columns are sorted by start: the
+active ones are a prefix, and only the first ``w = lane_width(2 x active)`` lanes are computed at
+a step -- chunks of 32 lanes, the rest padded to one chunk of 4, 8, 16 or 32 lanes (the inactive
+lanes stay exactly zero, since no load reaches them).
+
+Every inner loop runs over the *entries of a matrix row* with the chunk's partial sums held in
+SIMD registers (explicit vectors of 32, 16, 8 and 4 lanes, :mod:`ttb.wdomain._simd`; 32 lanes are
+four AVX-512 registers): per entry one index and one coefficient load and one fused multiply-add
+per register, two independent partial sums, no stores, no alias checks. The helpers take raw
+data pointers, so no array (and no reference counting) crosses the inlined calls.
+
+Sweeps per step (two passes over the state)
+-------------------------------------------
+1. forward, row ``i`` = 0 .. n-1: predictor of row ``i + h`` (``h`` the half-bandwidth of
+   ``C``, ``K``), then ``r_i = f_i - sum_j C_ij v~_j - K_ij u~_j`` (the union pattern of ``C`` and
+   ``K``, CSR entries of the two planes) and forward substitution
+   ``y_i = (r_i - sum U_ji y_j) / U_ii`` over the envelope of column ``i`` of the factor, the
+   ``y`` overwriting the (already consumed) old acceleration of row ``i``;
+2. backward, row ``j`` = n-1 .. 0: back substitution over the envelope of row ``j``, corrector of
+   row ``j``, blow-up bookkeeping (max ``|u|``, non-finite ``a``) and, for the rows of
+   ``icwt_dofs``, the streamed inverse transform while the row is in registers.
+In both substitutions the term of the previous row -- the loop-carried dependency -- is added
+last, after the scaling, with a pre-scaled coefficient (one fused multiply-add on the critical
+path). Exact zeros of the factor outside its envelope (skyline) are skipped: 42 % of the band of
+the as-published track. With the moving mass and wheels on the rail the backward pass leaves
+``y0``, the Woodbury correction is formed (``m x m`` per lane) and a second solve of
+``N^T lambda`` (forward from the first contact DOF) ends with the corrector.
+
+Data tiles
+----------
+Forcing ``(m, S, nb)`` and point forces ``(n_w, S, nb)`` (complex128 or complex64, read as they
+are) are copied tile by tile (``TILE`` steps, all columns of the block) into step-major lane
+buffers: one contiguous run of ``TILE`` values per (input, column) instead of ``m S`` strided
+streams per step; the copy also checks that the values are finite. Probes, wheel kinematics and
+the inverse transforms are gathered per tile likewise and written out (the ICWT sums into this
+block's own accumulator) at the end of the tile.
+
+Threads
+-------
+:func:`run_columns` splits the columns into ``workers`` blocks (default
+``min(cpu_count, max(1, S // 8))``: a thread needs about 8 columns to run efficiently) balanced by
+their active steps (longest-processing-time first) and runs one :func:`run_block` per thread
+(numba, no GIL).
+"""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from numba import njit, prange
+from numpy.typing import NDArray
+from scipy.linalg import cho_solve_banded, cholesky_banded
+
+from ttb.wdomain._simd import (
+    pgetf,
+    pgeti,
+    pload,
+    pload2d,
+    pload2s,
+    pstore,
+    uget,
+    vabs,
+    vadd,
+    vfma,
+    vfold,
+    vhmax,
+    vhsum,
+    vmax,
+    vmul,
+    vsplat2,
+    vsplat4,
+    vsplat8,
+    vsplat16,
+    vsplat32,
+    vsub,
+)
+
+__all__ = ["Factor", "Contact", "factor", "prepare_contact", "run_columns"]
+
+TILE = 32  # steps per data tile
+MIN_COLUMNS_PER_THREAD = 8  # default threads: min(cpu_count, S // 8) (at least 1)
+
+
+# ------------------------------------------------------------------------------------------
+# set-up (Python)
+def _banded_upper(A: sp.spmatrix) -> NDArray:
+    A = sp.coo_matrix(A)
+    up = A.col >= A.row
+    bw = int((A.col - A.row)[up].max()) if up.any() else 0
+    ab = np.zeros((bw + 1, A.shape[0]))
+    np.add.at(ab, (bw + A.row[up] - A.col[up], A.col[up]), A.data[up])
+    return ab
+
+
+@dataclass(frozen=True, eq=False)
+class Factor:
+    """Banded Cholesky factor of ``S0`` and the row programs of the two sweeps.
+
+    ``cb``: scipy upper banded factor (``S0 = U^T U``), ``bw`` its half-bandwidth. Forward row
+    ``i``: ``fl[i bw + t] = -U[i - bw + t, i]`` for ``t`` in ``[flo[i], bw)``, scale ``dg[i] =
+    1/U_ii``; backward row ``j``: ``bl[j bw + t] = -U[j, j + 1 + t]`` for ``t < bcnt[j]``. The
+    coefficient of the previous row (the loop-carried term) pre-scaled: ``fl1[i] = fl[i bw + bw -
+    1] dg[i]``, ``bl1[j] = bl[j bw] dg[j]`` (it is added last, after the scaling). ``C, K``
+    entries of forward row ``i``: ``fe[i] .. fe[i+1]``, plane-row ``fj`` (``p n + j``, plane 0 for
+    ``K`` on ``u~``, 1 for ``C`` on ``v~``), coefficient ``fc`` (negated); ``h`` the largest
+    column offset ``j - i`` of those entries.
+    """
+
+    n: int
+    bw: int
+    cb: NDArray
+    flo: NDArray
+    fl: NDArray
+    bcnt: NDArray
+    bl: NDArray
+    dg: NDArray
+    fl1: NDArray
+    bl1: NDArray
+    fe: NDArray
+    fj: NDArray
+    fc: NDArray
+    h: int
+
+
+def factor(M, C, K, dt: float, beta: float, gamma: float) -> Factor:
+    """Factor ``S0 = M + gamma dt C + beta dt^2 K`` (LinAlgError if not positive definite)."""
+    M, C, K = (sp.csr_matrix(A, dtype=float) for A in (M, C, K))
+    n = M.shape[0]
+    S0 = sp.csr_matrix(M + (gamma * dt) * C + (beta * dt * dt) * K)
+    cb = cholesky_banded(_banded_upper(S0), lower=False)
+    bw = cb.shape[0] - 1
+    fl = np.zeros((n, max(bw, 1)))
+    bl = np.zeros((n, max(bw, 1)))
+    if bw:
+        fl[:, :bw] = -cb[:bw].T  # fl[i, t] = -U[i - bw + t, i] = -cb[t, i]
+        fl[np.arange(n)[:, None] + np.arange(bw)[None, :] < bw] = 0.0
+        for t in range(bw):  # bl[j, t] = -U[j, j + 1 + t] = -cb[bw - 1 - t, j + 1 + t]
+            bl[: n - 1 - t, t] = -cb[bw - 1 - t, t + 1:]
+    nzf = fl[:, :bw] != 0
+    flo = np.where(nzf.any(axis=1), np.argmax(nzf, axis=1), bw).astype(np.int64)
+    nzb = bl[:, :bw] != 0
+    bcnt = np.where(nzb.any(axis=1), bw - np.argmax(nzb[:, ::-1], axis=1), 0).astype(np.int64)
+    pat = sp.csr_matrix((abs(C) + abs(K)) != 0)
+    pat.sort_indices()
+    rows = np.repeat(np.arange(n), np.diff(pat.indptr))
+    cv = np.asarray(C[rows, pat.indices]).ravel() if pat.nnz else np.zeros(0)
+    kv = np.asarray(K[rows, pat.indices]).ravel() if pat.nnz else np.zeros(0)
+    # entries: (row, plane-row, coefficient), C on v~ (plane 1) and K on u~ (plane 0)
+    r = np.concatenate([rows, rows])
+    j = np.concatenate([n + pat.indices, pat.indices]).astype(np.int64)
+    c = -np.concatenate([cv, kv])
+    key = np.concatenate([2 * pat.indices, 2 * pat.indices + 1])
+    keep = c != 0
+    r, j, c, key = r[keep], j[keep], c[keep], key[keep]
+    order = np.lexsort((key, r))
+    r, j, c = r[order], j[order], c[order]
+    fe = np.zeros(n + 1, np.int64)
+    np.add.at(fe, r + 1, 1)
+    fe = np.cumsum(fe)
+    h = int(max(0, ((j % n) - r).max())) if r.size else 0
+    dg = 1.0 / cb[-1]
+    return Factor(n, bw, cb, flo, np.ascontiguousarray(fl.ravel()), bcnt,
+                  np.ascontiguousarray(bl.ravel()), dg, fl[:, max(bw, 1) - 1] * dg,
+                  bl[:, 0] * dg, fe, j, c, h)
+
+
+@dataclass(frozen=True, eq=False)
+class Contact:
+    """Step-only data of the wheels on the rail (see :func:`prepare_contact`).
+
+    Depends on ``point``, ``m_w``, ``V``, ``dt``, ``beta``, ``gamma`` and ``S0`` only (not on the
+    forces). ``key`` records the scalars and sizes it was made for; :meth:`tail` gives the data of
+    the last ``nb`` steps (a b-grid that is a suffix of this one: a block with a shorter lead-in).
+    """
+
+    key: tuple
+    mk: NDArray
+    wid: NDArray
+    D: NDArray
+    N: NDArray
+    Nx: NDArray
+    Nxx: NDArray
+    R: NDArray
+    Av: NDArray
+    Au: NDArray
+    capinv: NDArray
+    dmin: NDArray
+
+    @property
+    def nb(self) -> int:
+        return int(self.mk.size)
+
+    def tail(self, nb: int) -> Contact:
+        """The contact data of the last ``nb`` steps."""
+        if not (0 < nb <= self.nb):
+            raise ValueError(f"nb={nb!r} must lie in [1, {self.nb}]")
+        k0 = self.nb - nb
+        cap = self.capinv[k0:] if self.capinv.shape[0] == self.nb else self.capinv
+        key = self.key[:-1] + (nb,)
+        return Contact(key, self.mk[k0:], self.wid[k0:], self.D[k0:], self.N[k0:],
+                       self.Nx[k0:], self.Nxx[k0:], self.R[k0:], self.Av[k0:], self.Au[k0:],
+                       cap, self.dmin[k0:])
+
+
+def contact_key(fac: Factor, dt, beta, gamma, V, m_w, n_w, nb) -> tuple:
+    return (fac.n, float(dt), float(beta), float(gamma), float(V), float(m_w), int(n_w),
+            int(nb))
+
+
+def prepare_contact(fac: Factor, dofs, N, Nx, Nxx, dt, beta, gamma, V, m_w) -> Contact:
+    """Active wheels per step, their interpolation, Woodbury rows and capacitance inverses."""
+    dofs = np.ascontiguousarray(dofs, dtype=np.int64)
+    n_w, nb, _ = dofs.shape
+    implicit = m_w > 0
+    n = fac.n
+    used = np.unique(dofs[dofs >= 0])
+    cidx = np.zeros(n, dtype=np.int64)
+    cidx[used] = np.arange(used.size)
+    if implicit and used.size:
+        E = np.zeros((n, used.size))
+        E[used, np.arange(used.size)] = 1.0
+        Gc = np.ascontiguousarray(cho_solve_banded((fac.cb, False), E))
+    else:
+        Gc = np.zeros((n, 1))
+    mk = _count_active(dofs)
+    mx = max(1, int(mk.max())) if mk.size else 1
+    out = _contact_data(dofs, np.ascontiguousarray(N, dtype=float),
+                        np.ascontiguousarray(Nx, dtype=float),
+                        np.ascontiguousarray(Nxx, dtype=float), mk, mx, Gc, cidx, float(dt),
+                        float(beta), float(gamma), float(V), float(m_w), n)
+    return Contact(contact_key(fac, dt, beta, gamma, V, m_w, n_w, nb), mk, *out)
+
+
+@njit(cache=True, nogil=True)
+def _count_active(dofs):
+    n_w, nb, _ = dofs.shape
+    mk = np.zeros(nb, dtype=np.int64)
+    for k in range(nb):
+        c = 0
+        for j in range(n_w):
+            for a in range(4):
+                if dofs[j, k, a] >= 0:
+                    c += 1
+                    break
+        mk[k] = c
+    return mk
+
+
+@njit(cache=True, nogil=True, parallel=True)
+def _contact_data(dofs, Nw, Nxw, Nxxw, mk, mx, Gc, cidx, dt, beta, gamma, V, mw, n):
+    """Per step (parallel over steps): wid, D, N, Nx, Nxx, R, Av, Au, capinv, dmin.
+
+    An entry without DOF is redirected to a valid DOF of the same wheel with zero weights.
+    ``capinv[k] = (I + R G N^T)^-1`` with ``G = S0^-1`` at the contact DOFs (``mw > 0``).
+    """
+    n_w, nb, _ = dofs.shape
+    wid = np.zeros((nb, mx), dtype=np.int64)
+    D = np.zeros((nb, mx, 4), dtype=np.int64)
+    N = np.zeros((nb, mx, 4))
+    Nx = np.zeros((nb, mx, 4))
+    Nxx = np.zeros((nb, mx, 4))
+    R = np.zeros((nb, mx, 4))
+    Av = np.zeros((nb, mx, 4))
+    Au = np.zeros((nb, mx, 4))
+    implicit = mw != 0.0
+    capinv = np.zeros((nb if implicit else 1, mx, mx))
+    dmin = np.full(nb, n, dtype=np.int64)
+    bu = beta * dt * dt
+    for k in prange(nb):
+        m = 0
+        for j in range(n_w):
+            d0 = -1
+            for a in range(4):
+                if dofs[j, k, a] >= 0:
+                    d0 = dofs[j, k, a]
+                    break
+            if d0 < 0:
+                continue
+            wid[k, m] = j
+            for a in range(4):
+                d = dofs[j, k, a]
+                if d >= 0:
+                    n_ = Nw[j, k, a]
+                    nx = Nxw[j, k, a]
+                    nxx = Nxxw[j, k, a]
+                else:
+                    d = d0
+                    n_ = 0.0
+                    nx = 0.0
+                    nxx = 0.0
+                D[k, m, a] = d
+                dmin[k] = min(dmin[k], d)
+                N[k, m, a] = n_
+                Nx[k, m, a] = nx
+                Nxx[k, m, a] = nxx
+                R[k, m, a] = (mw * n_ + 2.0 * gamma * dt * V * mw * nx
+                              + bu * mw * V * V * nxx)
+                Av[k, m, a] = 2.0 * V * mw * nx
+                Au[k, m, a] = mw * V * V * nxx
+            m += 1
+        if implicit and m > 0:
+            cap = np.zeros((m, m))
+            for i in range(m):
+                for j in range(m):
+                    s = 0.0
+                    for a in range(4):
+                        ra = R[k, i, a]
+                        if ra != 0.0:
+                            da = cidx[D[k, i, a]]
+                            for b in range(4):
+                                s += ra * Gc[D[k, j, b], da] * N[k, j, b]
+                    cap[i, j] = s + (1.0 if i == j else 0.0)
+            capinv[k, :m, :m] = np.linalg.inv(cap)
+    return wid, D, N, Nx, Nxx, R, Av, Au, capinv, dmin
+
+
+# ------------------------------------------------------------------------------------------
+# lane-chunk helpers. They take raw data pointers (``arr.ctypes.data``) and element offsets, so
+# that no array -- and no reference counting -- crosses the (inlined) call; ``Z`` is a zero
+# vector whose type sets the width (16, 8 or 4 lanes). Sums over the entries of a row use four
+# independent partial sums (four dependency chains hide the latency of the fused multiply-add).
+_INL = dict(cache=True, nogil=True, inline="always")
+
+
+@njit(**_INL)
+def _predict(pX, pu, pv, pa, Z, dt, c_u, c_v):
+    a = pload(pX, pa, Z)
+    v = pload(pX, pv, Z)
+    pstore(pX, pu, vfma(a, c_u, vfma(v, dt, pload(pX, pu, Z))))
+    pstore(pX, pv, vfma(a, c_v, v))
+
+
+@njit(**_INL)
+def _band(pX, Z, s0, s1, o, Ws, pc, c0, t0, t1):
+    """Add ``sum_t pc[c0 + t] X[o + t Ws]`` (t in [t0, t1)) into two partial sums."""
+    t = t0
+    while t + 2 <= t1:
+        s0 = vfma(pload(pX, o + t * Ws, Z), pgetf(pc, c0 + t), s0)
+        s1 = vfma(pload(pX, o + (t + 1) * Ws, Z), pgetf(pc, c0 + t + 1), s1)
+        t += 2
+    if t < t1:
+        s0 = vfma(pload(pX, o + t * Ws, Z), pgetf(pc, c0 + t), s0)
+    return s0, s1
+
+
+@njit(**_INL)
+def _band1(pX, Z, s0, o, Ws, pc, c0, t0, t1):
+    """``s0 + sum_t pc[c0 + t] X[o + t Ws]`` (t in [t0, t1)), one chain."""
+    for t in range(t0, t1):
+        s0 = vfma(pload(pX, o + t * Ws, Z), pgetf(pc, c0 + t), s0)
+    return s0
+
+
+@njit(**_INL)
+def _forward(pX, pFt, pRb, Z, q0, pfnext, ptq, qs, tch, pr, e0, e1, pfo, pfc, b, pf, lo, bw,
+             Ws, pfl, fli, d, c1, pa):
+    """Row of the first sweep: ``y = (f + Rb - C v~ - K u~ - sum U_ji y_j) / U_ii``.
+
+    The term of the previous row ``y_{i-1}`` (the loop-carried dependency) comes last, after the
+    scaling, with the pre-scaled coefficient ``c1``: one fused multiply-add on the critical path.
+    """
+    s0 = Z
+    q = q0
+    while q >= 0:
+        s0 = vadd(s0, pload(pFt, q * qs + ptq, Z))
+        q = pgeti(pfnext, q)
+    if tch:
+        s0 = vadd(s0, pload(pRb, pr, Z))
+    s1 = Z
+    e = e0
+    while e + 2 <= e1:
+        s0 = vfma(pload(pX, pgeti(pfo, e) + b, Z), pgetf(pfc, e), s0)
+        s1 = vfma(pload(pX, pgeti(pfo, e + 1) + b, Z), pgetf(pfc, e + 1), s1)
+        e += 2
+    if e < e1:
+        s0 = vfma(pload(pX, pgeti(pfo, e) + b, Z), pgetf(pfc, e), s0)
+    s0, s1 = _band(pX, Z, s0, s1, pf, Ws, pfl, fli, lo, bw - 1)
+    y = vmul(vadd(s0, s1), d)
+    if lo < bw:
+        y = vfma(pload(pX, pa - Ws, Z), c1, y)
+    pstore(pX, pa, y)
+
+
+@njit(**_INL)
+def _backward(pX, Z, cnt, pa, Ws, pbl, blj, d, c1):
+    """Row of the back substitution ``x = (y - sum U_jt x_t) / U_jj`` (in place, returned)."""
+    x = vmul(_band1(pX, Z, pload(pX, pa, Z), pa + Ws, Ws, pbl, blj, 1, cnt), d)
+    if cnt > 0:
+        x = vfma(pload(pX, pa + Ws, Z), c1, x)
+    pstore(pX, pa, x)
+    return x
+
+
+@njit(**_INL)
+def _finish(pX, x, Z, pu, pv, bu, bv, big, chk, icw, piwv, b, su, sv, sa):
+    """Corrector of one row chunk (``a = x``); max |u|, the non-finite test ``sum (a - a)`` and,
+    if ``icw``, the row's ICWT partial sums ``sum_lanes w u`` (v, a)."""
+    u = vfma(x, bu, pload(pX, pu, Z))
+    pstore(pX, pu, u)
+    v = vfma(x, bv, pload(pX, pv, Z))
+    pstore(pX, pv, v)
+    if icw:
+        wv = pload(piwv, b, Z)
+        su = vfma(u, wv, su)
+        sv = vfma(v, wv, sv)
+        sa = vfma(x, wv, sa)
+    return vmax(big, vabs(u)), vadd(chk, vsub(x, x)), su, sv, sa
+
+
+@njit(**_INL)
+def _forward2(pR2, Z, lo, bw, pf, Ws, pfl, fli, d, c1, pi):
+    y = vmul(_band1(pR2, Z, pload(pR2, pi, Z), pf, Ws, pfl, fli, lo, bw - 1), d)
+    if lo < bw:
+        y = vfma(pload(pR2, pi - Ws, Z), c1, y)
+    pstore(pR2, pi, y)
+
+
+@njit(**_INL)
+def _backward2(pX, pR2, Z, cnt, pj, Ws, pbl, blj, d, c1, pa):
+    """Back substitution of the Woodbury correction, then ``a = y0 + correction``."""
+    x2 = vmul(_band1(pR2, Z, pload(pR2, pj, Z), pj + Ws, Ws, pbl, blj, 1, cnt), d)
+    if cnt > 0:
+        x2 = vfma(pload(pR2, pj + Ws, Z), c1, x2)
+    pstore(pR2, pj, x2)
+    x = vadd(pload(pX, pa, Z), x2)
+    pstore(pX, pa, x)
+    return x
+
+
+@njit(**_INL)
+def _ev(pX, pQt, pev, Z, has_q, pq, pe, oU, oV, oA, Ws, b, pD, pAv, pAu, pRw, kb):
+    """``e = Q - Av v~ - Au u~ - R y0`` of one wheel (entries ``kb .. kb + 3``)."""
+    e = pload(pQt, pq, Z) if has_q else Z
+    for a in range(4):
+        o = pgeti(pD, kb + a) * Ws + b
+        fa = pgetf(pAv, kb + a)
+        fu = pgetf(pAu, kb + a)
+        fr = pgetf(pRw, kb + a)
+        if fa != 0.0:
+            e = vfma(pload(pX, oV + o, Z), -fa, e)
+        if fu != 0.0:
+            e = vfma(pload(pX, oU + o, Z), -fu, e)
+        if fr != 0.0:
+            e = vfma(pload(pX, oA + o, Z), -fr, e)
+    pstore(pev, pe, e)
+
+
+@njit(**_INL)
+def _lam(pev, pR2, Z, m, Ws, b, pcap, cb_, pD, pN, kb):
+    """``lambda = capinv e`` of one wheel, scattered as ``N^T lambda`` into the RHS ``R2``."""
+    l0 = Z
+    l1 = Z
+    j = 0
+    while j + 2 <= m:
+        l0 = vfma(pload(pev, j * Ws + b, Z), pgetf(pcap, cb_ + j), l0)
+        l1 = vfma(pload(pev, (j + 1) * Ws + b, Z), pgetf(pcap, cb_ + j + 1), l1)
+        j += 2
+    if j < m:
+        l0 = vfma(pload(pev, j * Ws + b, Z), pgetf(pcap, cb_ + j), l0)
+    lam = vadd(l0, l1)
+    for a in range(4):
+        f = pgetf(pN, kb + a)
+        if f != 0.0:
+            o = pgeti(pD, kb + a) * Ws + b
+            pstore(pR2, o, vfma(lam, f, pload(pR2, o, Z)))
+
+
+@njit(**_INL)
+def _scatter(pRb, pQt, Z, pq, Ws, b, pD, pN, kb):
+    """``Rb += N^T Q`` of one wheel."""
+    g = pload(pQt, pq, Z)
+    for a in range(4):
+        f = pgetf(pN, kb + a)
+        if f != 0.0:
+            o = pgeti(pD, kb + a) * Ws + b
+            pstore(pRb, o, vfma(g, f, pload(pRb, o, Z)))
+
+
+@njit(**_INL)
+def _probe(pX, pPt, Z, p0, p1, ppidx, ppw, po, Ws, pout):
+    s = Z
+    for q in range(p0, p1):
+        s = vfma(pload(pX, po + pgeti(ppidx, q) * Ws, Z), pgetf(ppw, q), s)
+    pstore(pPt, pout, s)
+
+
+@njit(**_INL)
+def _kin(pX, pKt, piwv, Z, oU, oV, oA, Ws, b, pD, pN, pNx, pNxx, V, kb, store, pk0, pk1, pk2,
+         a0, a1, a2):
+    """Rail under one wheel: ``N u``, ``N v + V N_x u``, ``N a + 2 V N_x v + V^2 N_xx u``."""
+    z0 = Z
+    z1 = Z
+    z2 = Z
+    for a in range(4):
+        o = pgeti(pD, kb + a) * Ws + b
+        f = pgetf(pN, kb + a)
+        fx = pgetf(pNx, kb + a)
+        fxx = pgetf(pNxx, kb + a)
+        u = pload(pX, oU + o, Z)
+        v = pload(pX, oV + o, Z)
+        z0 = vfma(u, f, z0)
+        z1 = vfma(u, V * fx, vfma(v, f, z1))
+        z2 = vfma(u, V * V * fxx, vfma(v, 2.0 * V * fx, vfma(pload(pX, oA + o, Z), f, z2)))
+    if store:
+        pstore(pKt, pk0, z0)
+        pstore(pKt, pk1, z1)
+        pstore(pKt, pk2, z2)
+    w = pload(piwv, b, Z)
+    return vfma(z0, w, a0), vfma(z1, w, a1), vfma(z2, w, a2)
+
+
+@njit(**_INL)
+def _lanesum(a32, a16, a8, a4):
+    """Sum of all lanes of the four chunk accumulators (folded to 4 lanes, then a tree)."""
+    return vhsum(vadd(vfold(vadd(vfold(vadd(vfold(a32), a16)), a8)), a4))
+
+
+@njit(cache=True, nogil=True)
+def _load_tile(pF, f32, m, S, nb, cols, starts, L, k0, k1, T, Ws, pFt):
+    """``Ft[(t m + q) Ws + 2 l (+1)] = F[q, cols[l], k0 + t]`` (zero before the column's start).
+
+    ``pF``: data pointer of the complex (m, S, nb) input (complex64 if ``f32``), ``pFt`` of the
+    tile. Returns ``sum (x - x)`` over the values read: 0 if they are all finite (NaN otherwise).
+    """
+    Z2 = vsplat2(0.0)
+    chk = Z2
+    for q in range(m):
+        for l_ in range(L):
+            st = starts[l_]
+            if st >= k1:
+                break
+            src = (q * S + cols[l_]) * nb * 2
+            o = q * Ws + 2 * l_
+            step = m * Ws
+            for _k in range(k0, min(st, k1)):
+                pstore(pFt, o, Z2)
+                o += step
+            for k in range(max(k0, st), k1):
+                v = pload2s(pF, src + 2 * k) if f32 else pload2d(pF, src + 2 * k)
+                chk = vadd(chk, vsub(v, v))
+                pstore(pFt, o, v)
+                o += step
+    return vhsum(chk)
+
+
+@njit(cache=True, nogil=True)
+def lane_width(lanes):
+    """Computed lanes for ``lanes`` real lanes: 32-lane chunks, the rest padded to 4, 8, 16 or
+    32 lanes (one vector: per matrix entry one index and one coefficient load serve the whole
+    chunk, so one wide chunk is cheaper than several narrow ones)."""
+    r = lanes % 32
+    p = 0 if r == 0 else (4 if r <= 4 else (8 if r <= 8 else (16 if r <= 16 else 32)))
+    return lanes - r + p
+
+
+@njit(cache=True, nogil=True)
+def _flush_probes(Pt, cols, starts, L, P, k0, klo, k1, rec0, T, Ws, out_p):
+    for p in range(P):
+        for r in range(3):
+            for l_ in range(L):
+                if starts[l_] >= k1:
+                    break
+                s = cols[l_]
+                base = ((p * 3 + r) * T - k0) * Ws + 2 * l_
+                for k in range(klo, k1):
+                    o = base + k * Ws
+                    kk = 2 * (k - rec0)
+                    out_p[p, r, s, kk] = Pt[o]
+                    out_p[p, r, s, kk + 1] = Pt[o + 1]
+
+
+@njit(cache=True, nogil=True)
+def _flush_kin(Kt, kf, cols, starts, L, n_w, k0, klo, k1, rec0, T, Ws, kslot, Kv):
+    for c in range(3):
+        sl = kslot[c]
+        if sl < 0:
+            continue
+        for j in range(n_w):
+            for l_ in range(L):
+                if starts[l_] >= k1:
+                    break
+                s = cols[l_]
+                base = (c * n_w + j) * T * Ws + 2 * l_
+                for k in range(klo, k1):
+                    t = k - k0
+                    if kf[j * T + t]:
+                        o = base + t * Ws
+                        kk = 2 * (k - rec0)
+                        Kv[sl, j, s, kk] = Kt[o]
+                        Kv[sl, j, s, kk + 1] = Kt[o + 1]
+
+
+@njit(cache=True, nogil=True)
+def run_block(cols, starts, nb, Ws, dt, beta, gamma, V, thr,
+              n, h, bw, fe, fj, fc, flo, fl, bcnt, bl, dg, fl1, bl1,
+              frow, fnext, F64, F32, f32,
+              implicit, n_w, mk, wid, D, N, Nx, Nxx, Rw, Av, Au, capinv, dmin,
+              has_q, Q64, Q32, q32,
+              rec0, pptr, pidx, pw, out_p,
+              kslot, K64, K32, k32, kin_icwt, out_ki,
+              iw, idofs, out_i, T):
+    """Integrate the columns ``cols`` (sorted by ``starts``) of one block over the b-grid.
+
+    ``F64``/``F32``: float view (m, S, 2 nb) of the forcing at the DOFs listed by ``frow``
+    (``frow[dof]``: first forcing row of that DOF or -1, ``fnext[q]``: next row of the same DOF);
+    the one selected by ``f32`` is read (the other may be empty); likewise the point forces
+    ``Q64``/``Q32`` (n_w, S, 2 nb). Point data per step: ``mk[k]`` wheels on the rail, their
+    index ``wid``, DOFs ``D``, weights ``N, Nx, Nxx``, Woodbury rows ``Rw`` and history weights
+    ``Av, Au``, capacitance inverse ``capinv``, first contact DOF ``dmin`` (``implicit``: moving
+    mass; otherwise ``N^T Q`` is applied as a load). Outputs from step ``rec0`` on: probes (CSR
+    ``pptr, pidx, pw``) into ``out_p`` (P, 3, S, 2 nrec); kinematics component ``c`` into
+    ``K64``/``K32`` (nk, n_w, S, 2 nrec) at slot ``kslot[c]`` (-1: not stored), their ICWT into
+    ``out_ki`` (3, n_w, nrec) if ``kin_icwt``. Streamed ICWT (weights ``iw`` (S, 2)) at
+    ``idofs`` into this block's ``out_i`` (3, k, nb), every step. Returns ``(step, column)`` of
+    the first blow-up (non-finite ``a`` or ``|u| >= thr``), ``(-2, k)`` / ``(-3, k)`` if a
+    forcing / point-force value read for the tile from step ``k`` is not finite, else
+    ``(-1, -1)``.
+    """
+    L = cols.size
+    if L == 0 or starts[0] >= nb:
+        return -1, -1
+    W4 = lane_width(2 * L)
+    nI = idofs.size
+    P = pptr.size - 1
+    m_in = F64.shape[0] if not f32 else F32.shape[0]
+    S_ = iw.shape[0]
+    pF = F32.ctypes.data if f32 else F64.ctypes.data
+    pQ = Q32.ctypes.data if q32 else Q64.ctypes.data
+    icslot = np.full(n, -1, dtype=np.int64)
+    for q in range(nI):
+        icslot[idofs[q]] = q
+    want_kin = kslot.max() >= 0
+    n_k = want_kin or kin_icwt
+    mx = wid.shape[1]
+    X = np.zeros(3 * n * Ws + 16)
+    R2 = np.zeros(n * Ws + 16 if implicit else 16)
+    Rb = np.zeros(n * Ws + 16 if (has_q and not implicit) else 16)
+    touched = np.zeros(n, dtype=np.uint8)
+    ev = np.zeros(mx * Ws + 16 if implicit else 16)
+    Ft = np.zeros(max(1, m_in) * T * Ws + 16)
+    Qt = np.zeros(max(1, n_w) * T * Ws + 16 if has_q else 16)
+    Pt = np.zeros(max(1, P) * 3 * T * Ws + 16)
+    Kt = np.zeros(3 * max(1, n_w) * T * Ws + 16 if n_k else 16)
+    kf = np.zeros(max(1, n_w) * T, dtype=np.uint8)
+    KI = np.zeros(T * 3 * max(1, n_w))
+    It = np.zeros(T * 3 * max(1, nI))
+    iwv = np.zeros(Ws + 16)
+    for l_ in range(L):
+        iwv[2 * l_] = iw[cols[l_], 0]
+        iwv[2 * l_ + 1] = -iw[cols[l_], 1]
+    fo = np.empty(max(1, fj.size), dtype=np.int64)
+    for e in range(fj.size):
+        fo[e] = fj[e] * Ws
+    pX = X.ctypes.data
+    pR2 = R2.ctypes.data
+    pRb = Rb.ctypes.data
+    pev = ev.ctypes.data
+    pFt = Ft.ctypes.data
+    pQt = Qt.ctypes.data
+    pPt = Pt.ctypes.data
+    pKt = Kt.ctypes.data
+    piwv = iwv.ctypes.data
+    pfo = fo.ctypes.data
+    pfc = fc.ctypes.data
+    pfl = fl.ctypes.data
+    pbl = bl.ctypes.data
+    pfnext = fnext.ctypes.data
+    pD = D.ctypes.data
+    pN = N.ctypes.data
+    pNx = Nx.ctypes.data
+    pNxx = Nxx.ctypes.data
+    pAv = Av.ctypes.data
+    pAu = Au.ctypes.data
+    pRw = Rw.ctypes.data
+    pcap = capinv.ctypes.data
+    ppidx = pidx.ctypes.data
+    ppw = pw.ctypes.data
+    Z32 = vsplat32(0.0)
+    Z16 = vsplat16(0.0)
+    Z8 = vsplat8(0.0)
+    Z4 = vsplat4(0.0)
+    bu = beta * dt * dt
+    bv = gamma * dt
+    c_v = dt * (1.0 - gamma)
+    c_u = dt * dt * (0.5 - beta)
+    oU = 0
+    oV = n * Ws
+    oA = 2 * n * Ws
+    qs = Ws
+    act = 0
+    for k0 in range(starts[0], nb, T):
+        k1 = min(nb, k0 + T)
+        if m_in:
+            if f32:
+                fchk = _load_tile(pF, True, m_in, S_, nb, cols, starts, L, k0, k1, T, Ws, pFt)
+            else:
+                fchk = _load_tile(pF, False, m_in, S_, nb, cols, starts, L, k0, k1, T, Ws, pFt)
+            if not (fchk == 0.0):
+                return -2, k0  # non-finite forcing
+        if has_q:
+            if q32:
+                fchk = _load_tile(pQ, True, n_w, S_, nb, cols, starts, L, k0, k1, T, Ws, pQt)
+            else:
+                fchk = _load_tile(pQ, False, n_w, S_, nb, cols, starts, L, k0, k1, T, Ws, pQt)
+            if not (fchk == 0.0):
+                return -3, k0  # non-finite point forces
+        for k in range(k0, k1):
+            t = k - k0
+            ptf = t * m_in * Ws
+            while act < L and starts[act] <= k:
+                act += 1
+            w = min(W4, lane_width(2 * act))
+            m = mk[k]
+            if m > 0 and has_q and not implicit:  # r += N^T Q (moving loads)
+                for i in range(m):
+                    pq = wid[k, i] * Ws + t * n_w * Ws
+                    kb = (k * mx + i) * 4
+                    b = 0
+                    while b + 32 <= w:
+                        _scatter(pRb, pQt, Z32, pq + b, Ws, b, pD, pN, kb)
+                        b += 32
+                    while b + 16 <= w:
+                        _scatter(pRb, pQt, Z16, pq + b, Ws, b, pD, pN, kb)
+                        b += 16
+                    if b + 8 <= w:
+                        _scatter(pRb, pQt, Z8, pq + b, Ws, b, pD, pN, kb)
+                        b += 8
+                    if b < w:
+                        _scatter(pRb, pQt, Z4, pq + b, Ws, b, pD, pN, kb)
+                    for a in range(4):
+                        if N[k, i, a] != 0.0:
+                            touched[D[k, i, a]] = 1
+            # ---- forward sweep: predictor (row i + h), r = f - C v~ - K u~, U^T y = r
+            for i in range(-h, n):
+                ip = i + h
+                if ip < n:
+                    pu = oU + ip * Ws
+                    pv = oV + ip * Ws
+                    pa = oA + ip * Ws
+                    b = 0
+                    while b + 32 <= w:
+                        _predict(pX, pu + b, pv + b, pa + b, Z32, dt, c_u, c_v)
+                        b += 32
+                    if b + 16 <= w:
+                        _predict(pX, pu + b, pv + b, pa + b, Z16, dt, c_u, c_v)
+                        b += 16
+                    if b + 8 <= w:
+                        _predict(pX, pu + b, pv + b, pa + b, Z8, dt, c_u, c_v)
+                        b += 8
+                    if b < w:
+                        _predict(pX, pu + b, pv + b, pa + b, Z4, dt, c_u, c_v)
+                if i < 0:
+                    continue
+                q0 = uget(frow, i)
+                tch = touched[i] != 0
+                e0 = uget(fe, i)
+                e1 = uget(fe, i + 1)
+                lo = uget(flo, i)
+                pf = oA + (i - bw) * Ws
+                fli = i * bw
+                d = uget(dg, i)
+                c1 = uget(fl1, i)
+                pa = oA + i * Ws
+                pr = i * Ws
+                b = 0
+                while b + 32 <= w:
+                    _forward(pX, pFt, pRb, Z32, q0, pfnext, ptf + b, qs, tch, pr + b, e0, e1, pfo,
+                             pfc, b, pf + b, lo, bw, Ws, pfl, fli, d, c1, pa + b)
+                    b += 32
+                while b + 16 <= w:
+                    _forward(pX, pFt, pRb, Z16, q0, pfnext, ptf + b, qs, tch, pr + b, e0, e1, pfo,
+                             pfc, b, pf + b, lo, bw, Ws, pfl, fli, d, c1, pa + b)
+                    b += 16
+                if b + 8 <= w:
+                    _forward(pX, pFt, pRb, Z8, q0, pfnext, ptf + b, qs, tch, pr + b, e0, e1, pfo,
+                             pfc, b, pf + b, lo, bw, Ws, pfl, fli, d, c1, pa + b)
+                    b += 8
+                if b < w:
+                    _forward(pX, pFt, pRb, Z4, q0, pfnext, ptf + b, qs, tch, pr + b, e0, e1, pfo,
+                             pfc, b, pf + b, lo, bw, Ws, pfl, fli, d, c1, pa + b)
+                if tch:
+                    for c in range(w):
+                        Rb[pr + c] = 0.0
+                    touched[i] = 0
+            # ---- backward sweep: U x = y, the corrector and the streamed ICWT of the row
+            big32 = Z32
+            chk32 = Z32
+            big16 = Z16
+            chk16 = Z16
+            big8 = Z8
+            chk8 = Z8
+            big4 = Z4
+            chk4 = Z4
+            wood = implicit and m > 0
+            for j in range(n - 1, -1, -1):
+                cnt = uget(bcnt, j)
+                blj = j * bw
+                d = uget(dg, j)
+                c1 = uget(bl1, j)
+                pa = oA + j * Ws
+                pu = oU + j * Ws
+                pv = oV + j * Ws
+                ic = uget(icslot, j)
+                icw = ic >= 0 and not wood
+                su32, sv32, sa32 = Z32, Z32, Z32
+                su16, sv16, sa16 = Z16, Z16, Z16
+                su8, sv8, sa8 = Z8, Z8, Z8
+                su4, sv4, sa4 = Z4, Z4, Z4
+                b = 0
+                while b + 32 <= w:
+                    x32 = _backward(pX, Z32, cnt, pa + b, Ws, pbl, blj, d, c1)
+                    if not wood:
+                        big32, chk32, su32, sv32, sa32 = _finish(
+                            pX, x32, Z32, pu + b, pv + b, bu, bv, big32, chk32, icw, piwv, b,
+                            su32, sv32, sa32)
+                    b += 32
+                if b + 16 <= w:
+                    x16 = _backward(pX, Z16, cnt, pa + b, Ws, pbl, blj, d, c1)
+                    if not wood:
+                        big16, chk16, su16, sv16, sa16 = _finish(
+                            pX, x16, Z16, pu + b, pv + b, bu, bv, big16, chk16, icw, piwv, b,
+                            su16, sv16, sa16)
+                    b += 16
+                if b + 8 <= w:
+                    x8 = _backward(pX, Z8, cnt, pa + b, Ws, pbl, blj, d, c1)
+                    if not wood:
+                        big8, chk8, su8, sv8, sa8 = _finish(
+                            pX, x8, Z8, pu + b, pv + b, bu, bv, big8, chk8, icw, piwv, b,
+                            su8, sv8, sa8)
+                    b += 8
+                if b < w:
+                    x4 = _backward(pX, Z4, cnt, pa + b, Ws, pbl, blj, d, c1)
+                    if not wood:
+                        big4, chk4, su4, sv4, sa4 = _finish(
+                            pX, x4, Z4, pu + b, pv + b, bu, bv, big4, chk4, icw, piwv, b,
+                            su4, sv4, sa4)
+                if icw:
+                    pi_ = t * 3 * nI + ic
+                    It[pi_] = _lanesum(su32, su16, su8, su4)
+                    It[pi_ + nI] = _lanesum(sv32, sv16, sv8, sv4)
+                    It[pi_ + 2 * nI] = _lanesum(sa32, sa16, sa8, sa4)
+            if wood:
+                # ---- Woodbury: e = Q - Av v~ - Au u~ - R y0, lambda = capinv e,
+                #      a = y0 + S0^-1 N^T lambda
+                for i in range(m):
+                    pq = wid[k, i] * Ws + t * n_w * Ws
+                    pe = i * Ws
+                    kb = (k * mx + i) * 4
+                    b = 0
+                    while b + 32 <= w:
+                        _ev(pX, pQt, pev, Z32, has_q, pq + b, pe + b, oU, oV, oA, Ws, b, pD, pAv,
+                            pAu, pRw, kb)
+                        b += 32
+                    while b + 16 <= w:
+                        _ev(pX, pQt, pev, Z16, has_q, pq + b, pe + b, oU, oV, oA, Ws, b, pD, pAv,
+                            pAu, pRw, kb)
+                        b += 16
+                    if b + 8 <= w:
+                        _ev(pX, pQt, pev, Z8, has_q, pq + b, pe + b, oU, oV, oA, Ws, b, pD, pAv,
+                            pAu, pRw, kb)
+                        b += 8
+                    if b < w:
+                        _ev(pX, pQt, pev, Z4, has_q, pq + b, pe + b, oU, oV, oA, Ws, b, pD, pAv,
+                            pAu, pRw, kb)
+                for i in range(m):
+                    kb = (k * mx + i) * 4
+                    cb_ = (k * mx + i) * mx
+                    b = 0
+                    while b + 32 <= w:
+                        _lam(pev, pR2, Z32, m, Ws, b, pcap, cb_, pD, pN, kb)
+                        b += 32
+                    while b + 16 <= w:
+                        _lam(pev, pR2, Z16, m, Ws, b, pcap, cb_, pD, pN, kb)
+                        b += 16
+                    if b + 8 <= w:
+                        _lam(pev, pR2, Z8, m, Ws, b, pcap, cb_, pD, pN, kb)
+                        b += 8
+                    if b < w:
+                        _lam(pev, pR2, Z4, m, Ws, b, pcap, cb_, pD, pN, kb)
+                for i in range(dmin[k], n):
+                    lo = uget(flo, i)
+                    pf = (i - bw) * Ws
+                    fli = i * bw
+                    d = uget(dg, i)
+                    c1 = uget(fl1, i)
+                    pi = i * Ws
+                    b = 0
+                    while b + 32 <= w:
+                        _forward2(pR2, Z32, lo, bw, pf + b, Ws, pfl, fli, d, c1, pi + b)
+                        b += 32
+                    while b + 16 <= w:
+                        _forward2(pR2, Z16, lo, bw, pf + b, Ws, pfl, fli, d, c1, pi + b)
+                        b += 16
+                    if b + 8 <= w:
+                        _forward2(pR2, Z8, lo, bw, pf + b, Ws, pfl, fli, d, c1, pi + b)
+                        b += 8
+                    if b < w:
+                        _forward2(pR2, Z4, lo, bw, pf + b, Ws, pfl, fli, d, c1, pi + b)
+                for j in range(n - 1, -1, -1):
+                    cnt = uget(bcnt, j)
+                    blj = j * bw
+                    d = uget(dg, j)
+                    c1 = uget(bl1, j)
+                    pa = oA + j * Ws
+                    pu = oU + j * Ws
+                    pv = oV + j * Ws
+                    pj = j * Ws
+                    ic = uget(icslot, j)
+                    icw = ic >= 0
+                    su32, sv32, sa32 = Z32, Z32, Z32
+                    su16, sv16, sa16 = Z16, Z16, Z16
+                    su8, sv8, sa8 = Z8, Z8, Z8
+                    su4, sv4, sa4 = Z4, Z4, Z4
+                    b = 0
+                    while b + 32 <= w:
+                        x32 = _backward2(pX, pR2, Z32, cnt, pj + b, Ws, pbl, blj, d, c1, pa + b)
+                        big32, chk32, su32, sv32, sa32 = _finish(
+                            pX, x32, Z32, pu + b, pv + b, bu, bv, big32, chk32, icw, piwv, b,
+                            su32, sv32, sa32)
+                        b += 32
+                    if b + 16 <= w:
+                        x16 = _backward2(pX, pR2, Z16, cnt, pj + b, Ws, pbl, blj, d, c1, pa + b)
+                        big16, chk16, su16, sv16, sa16 = _finish(
+                            pX, x16, Z16, pu + b, pv + b, bu, bv, big16, chk16, icw, piwv, b,
+                            su16, sv16, sa16)
+                        b += 16
+                    if b + 8 <= w:
+                        x8 = _backward2(pX, pR2, Z8, cnt, pj + b, Ws, pbl, blj, d, c1, pa + b)
+                        big8, chk8, su8, sv8, sa8 = _finish(
+                            pX, x8, Z8, pu + b, pv + b, bu, bv, big8, chk8, icw, piwv, b,
+                            su8, sv8, sa8)
+                        b += 8
+                    if b < w:
+                        x4 = _backward2(pX, pR2, Z4, cnt, pj + b, Ws, pbl, blj, d, c1, pa + b)
+                        big4, chk4, su4, sv4, sa4 = _finish(
+                            pX, x4, Z4, pu + b, pv + b, bu, bv, big4, chk4, icw, piwv, b,
+                            su4, sv4, sa4)
+                    if icw:
+                        pi_ = t * 3 * nI + ic
+                        It[pi_] = _lanesum(su32, su16, su8, su4)
+                        It[pi_ + nI] = _lanesum(sv32, sv16, sv8, sv4)
+                        It[pi_ + 2 * nI] = _lanesum(sa32, sa16, sa8, sa4)
+                    jz = j + bw + 1
+                    if jz < n:
+                        for c in range(w):
+                            R2[jz * Ws + c] = 0.0
+                for j in range(min(bw + 1, n)):
+                    for c in range(w):
+                        R2[j * Ws + c] = 0.0
+            big = max(max(vhmax(big32), vhmax(big16)), max(vhmax(big8), vhmax(big4)))
+            chk = _lanesum(chk32, chk16, chk8, chk4)
+            if not (big < thr) or not (chk == 0.0):
+                for c in range(w):
+                    for i in range(n):
+                        x = X[oA + i * Ws + c]
+                        if not (abs(X[oU + i * Ws + c]) < thr) or not (x - x == 0.0):
+                            return k, cols[c // 2]
+                return k, cols[0]
+            # ---- outputs
+            if k >= rec0:
+                for p in range(P):
+                    p0 = pptr[p]
+                    p1 = pptr[p + 1]
+                    for r in range(3):
+                        po = r * n * Ws
+                        pout = ((p * 3 + r) * T + t) * Ws
+                        b = 0
+                        while b + 32 <= w:
+                            _probe(pX, pPt, Z32, p0, p1, ppidx, ppw, po + b, Ws, pout + b)
+                            b += 32
+                        while b + 16 <= w:
+                            _probe(pX, pPt, Z16, p0, p1, ppidx, ppw, po + b, Ws, pout + b)
+                            b += 16
+                        if b + 8 <= w:
+                            _probe(pX, pPt, Z8, p0, p1, ppidx, ppw, po + b, Ws, pout + b)
+                            b += 8
+                        if b < w:
+                            _probe(pX, pPt, Z4, p0, p1, ppidx, ppw, po + b, Ws, pout + b)
+                if n_k:
+                    for i in range(m):
+                        j = wid[k, i]
+                        kf[j * T + t] = 1
+                        kb = (k * mx + i) * 4
+                        pk0 = ((0 * n_w + j) * T + t) * Ws
+                        pk1 = ((1 * n_w + j) * T + t) * Ws
+                        pk2 = ((2 * n_w + j) * T + t) * Ws
+                        a32 = (Z32, Z32, Z32)
+                        a16 = (Z16, Z16, Z16)
+                        a8 = (Z8, Z8, Z8)
+                        a4 = (Z4, Z4, Z4)
+                        b = 0
+                        while b + 32 <= w:
+                            a32 = _kin(pX, pKt, piwv, Z32, oU, oV, oA, Ws, b, pD, pN, pNx, pNxx,
+                                       V, kb, want_kin, pk0 + b, pk1 + b, pk2 + b, a32[0],
+                                       a32[1], a32[2])
+                            b += 32
+                        while b + 16 <= w:
+                            a16 = _kin(pX, pKt, piwv, Z16, oU, oV, oA, Ws, b, pD, pN, pNx, pNxx,
+                                       V, kb, want_kin, pk0 + b, pk1 + b, pk2 + b, a16[0],
+                                       a16[1], a16[2])
+                            b += 16
+                        if b + 8 <= w:
+                            a8 = _kin(pX, pKt, piwv, Z8, oU, oV, oA, Ws, b, pD, pN, pNx, pNxx,
+                                      V, kb, want_kin, pk0 + b, pk1 + b, pk2 + b, a8[0], a8[1],
+                                      a8[2])
+                            b += 8
+                        if b < w:
+                            a4 = _kin(pX, pKt, piwv, Z4, oU, oV, oA, Ws, b, pD, pN, pNx, pNxx,
+                                      V, kb, want_kin, pk0 + b, pk1 + b, pk2 + b, a4[0], a4[1],
+                                      a4[2])
+                        if kin_icwt:
+                            for c in range(3):
+                                KI[(t * 3 + c) * n_w + j] = _lanesum(a32[c], a16[c], a8[c],
+                                                                     a4[c])
+        # ---- end of tile: write out
+        klo = max(k0, rec0)
+        if k1 > klo:
+            _flush_probes(Pt, cols, starts, L, P, k0, klo, k1, rec0, T, Ws, out_p)
+            if want_kin:
+                if k32:
+                    _flush_kin(Kt, kf, cols, starts, L, n_w, k0, klo, k1, rec0, T, Ws, kslot,
+                               K32)
+                else:
+                    _flush_kin(Kt, kf, cols, starts, L, n_w, k0, klo, k1, rec0, T, Ws, kslot,
+                               K64)
+            if kin_icwt:
+                for k in range(klo, k1):
+                    t = k - k0
+                    for j in range(n_w):
+                        if kf[j * T + t]:
+                            for c in range(3):
+                                out_ki[c, j, k - rec0] = KI[(t * 3 + c) * n_w + j]
+        for r in range(3):
+            for q in range(nI):
+                for k in range(k0, k1):
+                    out_i[r, q, k] += It[((k - k0) * 3 + r) * nI + q]
+        for c in range(kf.size):
+            kf[c] = 0
+    return -1, -1
+
+
+# ------------------------------------------------------------------------------------------
+# driver (Python): blocks of columns, one thread each
+def _float_view(a: NDArray | None, ndim: int) -> tuple[NDArray, NDArray, bool]:
+    """(float64 view, float32 view, is32) of a complex array (the unused one empty)."""
+    e64 = np.zeros((0,) + (1,) * (ndim - 2) + (2,))
+    e32 = np.zeros((0,) + (1,) * (ndim - 2) + (2,), np.float32)
+    if a is None:
+        return e64, e32, False
+    if a.dtype == np.complex64:
+        return e64, a.view(np.float32), True
+    return a.view(np.float64), e32, False
+
+
+def _blocks(work: NDArray, workers: int) -> list[list[int]]:
+    """Longest-processing-time-first assignment of columns (by active steps) to blocks."""
+    order = np.argsort(-work, kind="stable")
+    load = np.zeros(workers)
+    blocks: list[list[int]] = [[] for _ in range(workers)]
+    for s in order:
+        b = int(np.argmin(load))
+        blocks[b].append(int(s))
+        load[b] += work[s]
+    return [b for b in blocks if b]
+
+
+def run_columns(fac: Factor, dt: float, beta: float, gamma: float, *, S: int, nb: int,
+                forcing_dofs: NDArray, forcing: NDArray | None, contact: Contact | None,
+                point_forces: NDArray | None, implicit: bool, V: float,
+                probes: tuple[NDArray, NDArray, NDArray], record_from: int,
+                kin_components: tuple[int, ...] | None, kin_dtype, kin_icwt: bool,
+                icwt_weights: NDArray | None, icwt_dofs: NDArray, start: NDArray,
+                workers: int | None, threshold: float) -> dict:
+    """Integrate all columns (validated inputs) and gather the outputs.
+
+    ``forcing (m, S, nb)`` / ``point_forces (n_w, S, nb)``: complex128 or complex64, C-contiguous.
+    ``probes``: CSR ``(ptr, idx, w)``. ``kin_components``: the stored components (None: no
+    ``kin``). Returns a dict with ``probes`` complex (P, 3, S, nrec), ``kin`` (len(kin_components),
+    n_w, S, nrec) of ``kin_dtype`` or None, ``kin_icwt`` float (3, n_w, nrec) or None, ``icwt``
+    float (3, k, nb) or None, and ``bad``: (step, column) of the first blow-up or None.
+    Raises ValueError if a forcing or point-force value that is used is not finite (checked as
+    the data are read, tile by tile).
+    """
+    n = fac.n
+    nrec = nb - record_from
+    fd = np.ascontiguousarray(forcing_dofs, dtype=np.int64)
+    frow = np.full(n, -1, np.int64)
+    fnext = np.full(max(1, fd.size), -1, np.int64)
+    for q in range(fd.size - 1, -1, -1):  # first row of each DOF, then the chain
+        fnext[q] = frow[fd[q]]
+        frow[fd[q]] = q
+    F64, F32, f32 = _float_view(forcing, 3)
+    Q64, Q32, q32 = _float_view(point_forces, 3)
+    has_q = point_forces is not None
+    if contact is not None:
+        c = contact
+        mk, wid, D, N, Nx, Nxx, R, Av, Au, cap, dmin = (c.mk, c.wid, c.D, c.N, c.Nx, c.Nxx, c.R,
+                                                        c.Av, c.Au, c.capinv, c.dmin)
+        n_w = int(c.key[6])
+    else:
+        z3i = np.zeros((1, 1, 4), np.int64)
+        z3 = np.zeros((1, 1, 4))
+        mk = np.zeros(nb, np.int64)
+        wid, D, N, Nx, Nxx, R, Av, Au = np.zeros((1, 1), np.int64), z3i, z3, z3, z3, z3, z3, z3
+        cap, dmin = np.zeros((1, 1, 1)), np.full(nb, n, np.int64)
+        n_w = 0 if point_forces is None else point_forces.shape[0]
+    pptr, pidx, pw = probes
+    P = pptr.size - 1
+    out_p = np.zeros((P, 3, S, nrec), np.complex128)
+    kslot = np.full(3, -1, np.int64)
+    kin = None
+    K64 = np.zeros((1, 1, 1, 2))
+    K32 = np.zeros((1, 1, 1, 2), np.float32)
+    k32 = False
+    if kin_components is not None:
+        for i, comp in enumerate(kin_components):
+            kslot[comp] = i
+        kin = np.zeros((len(kin_components), n_w, S, nrec), kin_dtype)
+        if kin.dtype == np.complex64:
+            K32, k32 = kin.view(np.float32), True
+        else:
+            K64 = kin.view(np.float64)
+    idofs = np.ascontiguousarray(icwt_dofs, dtype=np.int64)
+    iw = np.zeros((S, 2))
+    if icwt_weights is not None:
+        iw[:, 0] = np.real(icwt_weights)
+        iw[:, 1] = np.imag(icwt_weights)
+    if workers is None:  # a thread needs ~8 columns (16 lanes) to run its sweeps efficiently
+        workers = min(os.cpu_count() or 1, max(1, S // MIN_COLUMNS_PER_THREAD))
+    blocks = _blocks(nb - start, min(int(workers), S))
+    ipart = [np.zeros((3, idofs.size, nb if idofs.size else 0)) for _ in blocks]
+    kpart = [np.zeros((3, n_w, nrec) if kin_icwt else (3, 0, 0)) for _ in blocks]
+
+    def run(ib: int):
+        cols = np.array(sorted(blocks[ib], key=lambda s: (start[s], s)), dtype=np.int64)
+        Ws = ((lane_width(2 * cols.size) + 7) // 8) * 8
+        return run_block(cols, np.ascontiguousarray(start[cols]), nb, Ws, dt, beta, gamma, V,
+                         threshold, n, fac.h, fac.bw, fac.fe, fac.fj, fac.fc, fac.flo, fac.fl,
+                         fac.bcnt, fac.bl, fac.dg, fac.fl1, fac.bl1, frow, fnext, F64, F32, f32,
+                         implicit, n_w, mk, wid, D, N, Nx, Nxx, R, Av, Au, cap, dmin,
+                         has_q, Q64, Q32, q32, record_from, pptr, pidx, pw,
+                         out_p.view(np.float64), kslot, K64, K32, k32, kin_icwt, kpart[ib],
+                         iw, idofs, ipart[ib], TILE)
+
+    if len(blocks) == 1:
+        res = [run(0)]
+    else:
+        with ThreadPoolExecutor(max_workers=len(blocks)) as ex:
+            res = list(ex.map(run, range(len(blocks))))
+    for code, name in ((-2, "forcing"), (-3, "point_forces")):
+        hit = [r[1] for r in res if r[0] == code]
+        if hit:
+            raise ValueError(f"{name} must be finite (non-finite value from step {min(hit)} on)")
+    bad = [r for r in res if r[0] >= 0]
+    icwt = None
+    if idofs.size:
+        icwt = ipart[0]
+        for p in ipart[1:]:
+            icwt += p
+    ki = None
+    if kin_icwt:
+        ki = kpart[0]
+        for p in kpart[1:]:
+            ki += p
+    return {"probes": out_p, "kin": kin, "kin_icwt": ki, "icwt": icwt,
+            "bad": min(bad) if bad else None}
