@@ -64,9 +64,10 @@ SIGNALS = ("bridge_midspan_disp", "bridge_midspan_acc", "rail_mid_acc", "sleeper
 _OPTIONS = ("form", "criterion", "tol", "max_iter", "relaxation", "newmark", "t_end",
             "progress", "track", "dt", "l_re", "store", "substeps", "engine",
             "wheelset_inertia", "coupling", "inertia", "wavelet", "freq_range", "n_scales",
-            "voices_per_octave", "residual", "lead_tol", "anderson")
+            "voices_per_octave", "residual", "lead_tol", "anderson", "block_bytes")
 _CWT_OPTIONS = ("coupling", "inertia", "wavelet", "freq_range", "n_scales", "voices_per_octave",
-                "residual", "lead_tol", "anderson", "criterion", "tol", "max_iter")
+                "residual", "lead_tol", "anderson", "criterion", "tol", "max_iter",
+                "block_bytes")
 
 #: Largest rail-element Courant number ``V dt / l_re`` at which average-acceleration Newmark
 #: stays stable with the moving-mass terms (Floquet analysis of the wheel on the periodic
@@ -409,7 +410,8 @@ def simulate(
         integrated along b for all scales, time histories by ICWT); options ``coupling``
         ("exact" | "paper"), ``inertia`` ("implicit" | "lagged"), ``wavelet``,
         ``freq_range`` (Hz, default (1, 100)), ``n_scales`` / ``voices_per_octave``,
-        ``residual``, ``lead_tol`` -- see :mod:`ttb.wdomain.solve`. ``Result.scalogram(name)``
+        ``residual``, ``lead_tol``, ``anderson``, ``block_bytes`` (working memory of one block
+        of scales, bytes) -- see :mod:`ttb.wdomain.solve`. ``Result.scalogram(name)``
         returns the wavelet-domain solution.
     loads : {"interaction", "moving_force"}
         ``"moving_force"``: constant loads ``(m_w + m_b/2 + m_c/4) g`` at the wheel positions,

@@ -66,6 +66,7 @@ from ttb.wdomain.padding import envelope_half_width, lead_in_steps
 __all__ = ["CwtOptions", "solve_cwt", "PAPER_ENERGY_TOL"]
 
 PAPER_ENERGY_TOL = 0.10
+_CACHE_CONTACT = True
 COUPLINGS = ("paper", "exact")
 INERTIAS = ("implicit", "lagged")
 
@@ -276,7 +277,8 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
                     if k in prob.probes}
     # column blocks: the arrays alive during one block, per column and b-step (bytes)
     n_tf = t_forced.size
-    per_step = 16 * (max(n_tf, m_in) if coupling == "exact" else 5 * n_w + 2 * n_tf)
+    per_step = (16 * max(n_tf, m_in) if coupling == "exact"
+                else 8 * (n_tf + n_w) + 48 * (n_w + 1) + 24 * n_w)
     blocks = _columns_blocks(lead, nt, per_step, opts.block_bytes)
     z_ir, zd_ir, zdd_ir = prob.z_ir, prob.zd_ir, prob.zdd_ir
     from ttb.simulate import _train_initial
@@ -334,7 +336,7 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
                 ut_t += res["icwt"][:, :, L_b:]
                 if "car1" in keep:
                     sc_store.setdefault("car1", [None] * len(blocks))[bi] = \
-                        res["probes"]["car1"][2]
+                        res["probes"]["car1"][2].copy()  # not a view of all probes
                 del res
             ut_t[0] += u_static[:, None]
             zb, zbd = T.T @ ut_t[0], T.T @ ut_t[1]
@@ -356,7 +358,8 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
                 ic_out += res["icwt"][:, :, L_b:]
                 for k in keep:
                     if k in res["probes"]:
-                        sc_store.setdefault(k, [None] * len(blocks))[bi] = res["probes"][k]
+                        sc_store.setdefault(k, [None] * len(blocks))[bi] = \
+                            res["probes"][k][::2].copy()  # disp, acc
                 del res
             # rail under the wheels (time domain, convective terms included)
             u_r, v_r, a_r = (ic_out[c][ic_col[rail_dofs]] for c in range(3))
@@ -388,7 +391,9 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
                 L_b, start = _lead_of_block(lead, cols)
                 w_b = bank.weights[cols]
                 # train forcing W[T d0] + T (wavelet-domain rail motion of the last iterate)
-                base = transform(drive0, bank, L_b, L_b, columns=cols)  # (n_tf + n_w, C, nb)
+                # (single precision: the paper coupling's own error is 1e-1, not 1e-7)
+                base = transform(drive0, bank, L_b, L_b, columns=cols,
+                                 dtype=np.complex64)  # (n_tf + n_w, C, nb)
                 forcing = base[:n_tf]
                 C_b, nb_b = forcing.shape[1:]
                 wd = static["wdrive"][bi] if wdrive[bi] is None else \
@@ -401,14 +406,14 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
                 ut_t += res["icwt"][:, :, L_b:]
                 if "car1" in keep:
                     sc_store.setdefault("car1", [None] * len(blocks))[bi] = \
-                        res["probes"]["car1"][2]
+                        res["probes"]["car1"][2].copy()  # not a view of all probes
                 # W[P_susp] = c1 (W[T^T v] - W[z_w']) + k1 (W[T^T u] - W[z_w]), with the wheelset
                 # inertia -m_w W[z_ir''] (and, lagged, -m_w W[z_r'']), record part
-                Q = np.zeros((n_w, C_b, nb_b), np.complex128)
+                Q = np.zeros((n_w, C_b, nb_b), np.complex64)
                 for j in range(n_w):
                     pj = res["probes"][f"wheel{j}"]
                     Q[j, :, L_b:] = c_1 * pj[1] + k_1 * pj[0]
-                del res
+                del res, pj
                 Q[:, :, L_b:] -= wd + base[n_tf:, :, L_b:]
                 del wd, base
                 if not implicit and wacc[bi] is not None:
@@ -416,19 +421,19 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
                 Fd += _icwt_sum(w_b, Q[:, :, L_b:])
                 point = tuple(np.ascontiguousarray(a_[:, L_max - L_b:]) for a_ in point_all)
                 res = _track_paper(prob, point, Q, start, L_b, track_probes, ic_track, w_b,
-                                   implicit)
+                                   implicit, contact=static["contact"])
                 del Q, point
                 ic_out += res["icwt"][:, :, L_b:]
                 kin = res["kin"]
-                zkin += _icwt_sum(w_b, kin)
-                wdrive[bi] = (k_1 * kin[0] + c_1 * kin[1]).astype(np.complex64)
+                zkin += res["kin_icwt"]
+                wdrive[bi] = k_1 * kin[0] + c_1 * kin[1]
                 if not implicit:
-                    wacc[bi] = (kin[2] + static["kin2"][bi]).astype(np.complex64)
+                    wacc[bi] = kin[2] + static["kin2"][bi]
                 del kin
                 for k in keep:
                     if k in res["probes"]:
                         sc_store.setdefault(k, [None] * len(blocks))[bi] = \
-                            res["probes"][k] + static["probes"][k][bi]
+                            res["probes"][k][::2] + static["probes"][k][bi]
                 del res
             ic_out += static["icwt"]
             zkin += static["zkin"]
@@ -483,8 +488,8 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
             arr = np.concatenate(parts, axis=0)
             names = {"car1_acc": arr}
         else:
-            arr = np.concatenate(parts, axis=1)  # (3, C, nt)
-            names = {f"{k}_disp": arr[0], f"{k}_acc": arr[2]}
+            arr = np.concatenate(parts, axis=1)  # (disp/acc, C, nt)
+            names = {f"{k}_disp": arr[0], f"{k}_acc": arr[1]}
         for nm, coefs in names.items():
             c = coefs[: bank.n_scales]
             scal[nm] = CWT(coefs=c, freqs=freqs, scales=bank.scales, fs=bank.fs,
@@ -518,9 +523,15 @@ _INERTIA_TREATMENT = {
 
 
 def _track_paper(prob, point, Q, start, L_b, track_probes, ic_track, w_b, implicit,
-                 forcing=None, forcing_dofs=None):
-    """Track-bridge along b for one block of the paper coupling (moving points at x_j(b))."""
-    kw: dict[str, Any] = {}
+                 forcing=None, forcing_dofs=None, contact=None):
+    """Track-bridge along b for one block of the paper coupling (moving points at x_j(b)).
+
+    Keeps the wavelet-domain rail under the wheels that the next iterate needs (displacement
+    and velocity, and the acceleration for the lagged inertia) in single precision, and its
+    inverse transform streamed (``kin_icwt``).
+    """
+    kw: dict[str, Any] = {"kin_components": (0, 1) if implicit else (0, 1, 2),
+                          "kin_dtype": np.complex64, "kin_icwt": True}
     if forcing is not None:
         kw.update(forcing=forcing, forcing_dofs=forcing_dofs)
     if Q is not None:
@@ -528,6 +539,8 @@ def _track_paper(prob, point, Q, start, L_b, track_probes, ic_track, w_b, implic
     if implicit:
         from ttb.wdomain.moving_mass import integrate_moving_mass
 
+        if contact is not None:
+            kw["contact"] = contact.tail(point[0].shape[1])
         return integrate_moving_mass(prob.M, prob.C, prob.K, prob.dt, prob.beta, prob.gamma,
                                      point=point, probes=track_probes, kinematics=True,
                                      start=start, record_from=L_b, icwt_weights=w_b,
@@ -544,27 +557,35 @@ def _paper_static(prob, bank, blocks, lead, nt, static_rail, rail_dofs, point_al
     """Response of the paper coupling's track-bridge to the static moving load (Eq. 33).
 
     Transformed exactly and integrated once (the along-b system is linear and the static load
-    does not change between iterates); every later iterate adds these parts.
+    does not change between iterates); every later iterate adds these parts. The blocks are
+    taken widest first, so that the per-step contact data of the widest b-grid serve the
+    others (``contact``).
     """
     n_w = prob.n_w
-    st: dict[str, Any] = {"wdrive": [], "kin2": [], "icwt": np.zeros((3, ic_track.size, nt)),
-                          "zkin": np.zeros((3, n_w, nt)),
-                          "probes": {k: [] for k in track_probes if k in keep}}
-    for cols in blocks:
+    nbk = len(blocks)
+    st: dict[str, Any] = {"wdrive": [None] * nbk, "kin2": [None] * nbk,
+                          "icwt": np.zeros((3, ic_track.size, nt)),
+                          "zkin": np.zeros((3, n_w, nt)), "contact": None,
+                          "probes": {k: [None] * nbk for k in track_probes if k in keep}}
+    order = sorted(range(nbk), key=lambda b: -int(lead[blocks[b]].max()))
+    for bi in order:
+        cols = blocks[bi]
         L_b, start = _lead_of_block(lead, cols)
         w_b = bank.weights[cols]
         Wf = transform(static_rail, bank, L_b, L_b, columns=cols)
         point = tuple(np.ascontiguousarray(a_[:, L_max - L_b:]) for a_ in point_all)
         res = _track_paper(prob, point, None, start, L_b, track_probes, ic_track, w_b,
-                           implicit, forcing=Wf, forcing_dofs=rail_dofs)
+                           implicit, forcing=Wf, forcing_dofs=rail_dofs, contact=st["contact"])
         del Wf, point
+        if st["contact"] is None:
+            st["contact"] = res.get("contact") if _CACHE_CONTACT else None
         kin = res["kin"]
         st["icwt"] += res["icwt"][:, :, L_b:]
-        st["zkin"] += _icwt_sum(w_b, kin)
-        st["wdrive"].append((k_1 * kin[0] + c_1 * kin[1]).astype(np.complex64))
-        st["kin2"].append(None if implicit else kin[2].astype(np.complex64))
+        st["zkin"] += res["kin_icwt"]
+        st["wdrive"][bi] = k_1 * kin[0] + c_1 * kin[1]
+        st["kin2"][bi] = None if implicit else kin[2]
         for k in st["probes"]:
-            st["probes"][k].append(res["probes"][k])
+            st["probes"][k][bi] = res["probes"][k][::2].copy()
         del res, kin
     return st
 
