@@ -51,7 +51,7 @@ def _points(rng, n, n_w, nb, dof_lo=4):
     return dofs.astype(np.int64), N * z, Nx * z, Nxx * z
 
 
-def _reference(M, C, K, F, start, point=None, Q=None, m_w=0.0, V=0.0):
+def _reference(M, C, K, F, start, point=None, Q=None, m_w=0.0, V=0.0, beta=BETA, gamma=GAMMA):
     """Column-by-column Newmark (dense complex solves), the moving mass in the matrices."""
     M, C, K = (A.toarray() for A in (M, C, K))
     n, S, nb = M.shape[0], F.shape[1], F.shape[2]
@@ -75,11 +75,11 @@ def _reference(M, C, K, F, start, point=None, Q=None, m_w=0.0, V=0.0):
                     Kk[np.ix_(d, d)] += V * V * m_w * np.outer(n_, nxx)
                     if Q is not None:
                         f[d] += n_ * Q[j, s, k]
-            zu = u + DT * v + (0.5 - BETA) * DT**2 * a
-            zv = v + (1 - GAMMA) * DT * a
-            a = np.linalg.solve(Mk + GAMMA * DT * Ck + BETA * DT**2 * Kk, f - Ck @ zv - Kk @ zu)
-            u = zu + BETA * DT**2 * a
-            v = zv + GAMMA * DT * a
+            zu = u + DT * v + (0.5 - beta) * DT**2 * a
+            zv = v + (1 - gamma) * DT * a
+            a = np.linalg.solve(Mk + gamma * DT * Ck + beta * DT**2 * Kk, f - Ck @ zv - Kk @ zu)
+            u = zu + beta * DT**2 * a
+            v = zv + gamma * DT * a
             X[:, :, s, k] = u, v, a
     return X
 
@@ -105,16 +105,22 @@ def case(system):
     return M, C, K, fd, F, start, ref
 
 
-@pytest.mark.parametrize("workers", [1, 2, 3])
-def test_engine_equals_columnwise_newmark(case, workers):
+@pytest.mark.parametrize("workers,beta,gamma", [(1, BETA, GAMMA), (2, BETA, GAMMA),
+                                                (3, BETA, GAMMA), (2, 0.3025, 0.6)])
+def test_engine_equals_columnwise_newmark(case, workers, beta, gamma):
+    """Average acceleration takes the incremental form, (0.3025, 0.6) the standard one."""
     M, C, K, fd, F, start, ref = case
+    if beta != BETA:
+        Fd = np.zeros((M.shape[0],) + F.shape[1:], complex)
+        np.add.at(Fd, fd, F)
+        ref = _reference(M, C, K, Fd, start, beta=beta, gamma=gamma)
     S = F.shape[1]
     rng = np.random.default_rng(12)
     w = _rand_c(rng, S)
     idofs = np.array([0, 5, 9, 29])
     probes = {"one": ([9], [1.0]), "two": ([3, 17], [0.5, -2.0])}
     rec0 = 40
-    out = integrate_moving_mass(M, C, K, DT, BETA, GAMMA, forcing_dofs=fd, forcing=F,
+    out = integrate_moving_mass(M, C, K, DT, beta, gamma, forcing_dofs=fd, forcing=F,
                                 probes=probes, icwt_weights=w, icwt_dofs=idofs, start=start,
                                 record_from=rec0, workers=workers)
     for name, (d, wt) in probes.items():
@@ -127,7 +133,7 @@ def test_engine_equals_columnwise_newmark(case, workers):
     for s in range(S):
         assert np.all(P[:, s, : max(0, start[s] - rec0)] == 0)
     # integrate (LTI entry point) with exact per-column starts: the same engine
-    lti = integrate(M, C, K, DT, BETA, GAMMA, forcing_dofs=fd, forcing=F, probes=probes,
+    lti = integrate(M, C, K, DT, beta, gamma, forcing_dofs=fd, forcing=F, probes=probes,
                     icwt_weights=w, icwt_dofs=idofs, start=start, record_from=rec0,
                     columns_per_group=1, workers=workers)
     assert _rel(lti["icwt"], icwt) <= 1e-12

@@ -13,7 +13,18 @@ average-acceleration (or any ``beta, gamma``) Newmark on a uniform grid of step 
     v~ = v_k + (1 - gamma) dt a_k,           u~ = u_k + dt v_k + (1/2 - beta) dt^2 a_k,
     v_{k+1} = v~ + gamma dt a_{k+1},         u_{k+1} = u~ + beta dt^2 a_{k+1},
 
-with one banded Cholesky factor ``S0 = U^T U`` for all columns and steps. The moving added mass
+with one banded Cholesky factor ``S0 = U^T U`` for all columns and steps. Where ``beta = gamma /
+2`` (average acceleration: 1/4, 1/2) and the system is LTI, the algebraically equivalent
+*incremental form* is used (``INCREMENTAL``): the equilibrium of the previous step
+``M a_k + C v_k + K u_k = f_k`` turns the right-hand side into
+
+    S0 (a_{k+1} + rho a_k) = f_{k+1} - f_k + (1 + rho) M a_k - dt K v_k,   rho = (1 - gamma)/gamma,
+
+then ``v += gamma dt x``, ``u += dt v_old + beta dt^2 x``, ``a = x - rho a_old`` (``x`` the
+solution): products with ``M`` and ``K`` (11.7 entries per row of the as-published track)
+instead of ``C`` and ``K`` (18.8), and no predictor. The equilibrium defect it does not correct
+is a round-off random walk: the results agree with the standard form to ~1e-13 relative over
+the 26 000 steps of the longest block. The moving added mass
 (``implicit``) adds a rank-``m`` term per step, solved by the Woodbury identity (see
 :mod:`ttb.wdomain.moving_mass`): ``y0 = S0^-1 r``, ``lambda = capinv (b - R y0)``,
 ``a = y0 + S0^-1 N^T lambda``; the step-only data (active wheels, weights, capacitance inverses)
@@ -42,7 +53,9 @@ Sweeps per step (two passes over the state)
    ``C``, ``K``), then ``r_i = f_i - sum_j C_ij v~_j - K_ij u~_j`` (the union pattern of ``C`` and
    ``K``, CSR entries of the two planes) and forward substitution
    ``y_i = (r_i - sum U_ji y_j) / U_ii`` over the envelope of column ``i`` of the factor, the
-   ``y`` overwriting the (already consumed) old acceleration of row ``i``;
+   ``y`` overwriting the (already consumed) old acceleration of row ``i`` (incremental form:
+   ``u_i += dt v_i``, the entries of ``M`` and ``K`` on the old ``a``, ``v``, ``y`` in a fourth
+   plane);
 2. backward, row ``j`` = n-1 .. 0: back substitution over the envelope of row ``j``, corrector of
    row ``j``, blow-up bookkeeping (max ``|u|``, non-finite ``a``) and, for the rows of
    ``icwt_dofs``, the streamed inverse transform while the row is in registers.
@@ -110,6 +123,7 @@ __all__ = ["Factor", "Contact", "factor", "prepare_contact", "run_columns"]
 
 TILE = 32  # steps per data tile
 MIN_COLUMNS_PER_THREAD = 8  # default threads: min(cpu_count, S // 8) (at least 1)
+INCREMENTAL = True  # use the incremental form of the LTI step where it applies
 
 
 # ------------------------------------------------------------------------------------------
@@ -135,6 +149,12 @@ class Factor:
     entries of forward row ``i``: ``fe[i] .. fe[i+1]``, plane-row ``fj`` (``p n + j``, plane 0 for
     ``K`` on ``u~``, 1 for ``C`` on ``v~``), coefficient ``fc`` (negated); ``h`` the largest
     column offset ``j - i`` of those entries.
+
+    ``incr`` (``beta = gamma / 2``, e.g. average acceleration): the incremental form applies,
+    ``S0 (a_{k+1} + rho a_k) = f_{k+1} - f_k + (1 + rho) M a_k - dt K v_k`` with ``rho = (1 -
+    gamma) / gamma`` (the equilibrium ``M a_k + C v_k + K u_k = f_k`` of the previous step
+    substituted); its entries ``ie, ij, ic`` (plane 2: ``M`` on ``a``, plane 1: ``K`` on ``v``)
+    are fewer than those of ``C`` and ``K``.
     """
 
     n: int
@@ -151,6 +171,11 @@ class Factor:
     fj: NDArray
     fc: NDArray
     h: int
+    incr: bool
+    rho: float
+    ie: NDArray
+    ij: NDArray
+    ic: NDArray
 
 
 def factor(M, C, K, dt: float, beta: float, gamma: float) -> Factor:
@@ -177,22 +202,37 @@ def factor(M, C, K, dt: float, beta: float, gamma: float) -> Factor:
     cv = np.asarray(C[rows, pat.indices]).ravel() if pat.nnz else np.zeros(0)
     kv = np.asarray(K[rows, pat.indices]).ravel() if pat.nnz else np.zeros(0)
     # entries: (row, plane-row, coefficient), C on v~ (plane 1) and K on u~ (plane 0)
-    r = np.concatenate([rows, rows])
-    j = np.concatenate([n + pat.indices, pat.indices]).astype(np.int64)
-    c = -np.concatenate([cv, kv])
-    key = np.concatenate([2 * pat.indices, 2 * pat.indices + 1])
+    fe, fj, fc = _program(n, rows, pat.indices, [(1, -cv), (0, -kv)])
+    h = int(max(0, (pat.indices - rows).max())) if rows.size else 0
+    # incremental form (beta = gamma / 2): (1 + rho) M on a (plane 2), -dt K on v (plane 1)
+    incr = abs(beta - gamma / 2) <= 1e-14 * max(1.0, abs(beta)) and gamma > 0
+    rho = (1.0 - gamma) / gamma if gamma > 0 else 0.0
+    pmk = sp.csr_matrix((abs(M) + abs(K)) != 0)
+    pmk.sort_indices()
+    rmk = np.repeat(np.arange(n), np.diff(pmk.indptr))
+    mv = np.asarray(M[rmk, pmk.indices]).ravel() if pmk.nnz else np.zeros(0)
+    kv2 = np.asarray(K[rmk, pmk.indices]).ravel() if pmk.nnz else np.zeros(0)
+    ie, ij, ic = _program(n, rmk, pmk.indices, [(2, (1.0 + rho) * mv), (1, -dt * kv2)])
+    dg = 1.0 / cb[-1]
+    return Factor(n, bw, cb, flo, np.ascontiguousarray(fl.ravel()), bcnt,
+                  np.ascontiguousarray(bl.ravel()), dg, fl[:, max(bw, 1) - 1] * dg,
+                  bl[:, 0] * dg, fe, fj, fc, h, bool(incr), float(rho), ie, ij, ic)
+
+
+def _program(n, rows, cols, planes):
+    """CSR row program: for each (plane, values) the entries ``(row, plane n + col, value)``
+    (exact zeros dropped), sorted by row, then column, then plane order."""
+    r = np.concatenate([rows] * len(planes))
+    j = np.concatenate([p * n + cols for p, _ in planes]).astype(np.int64)
+    c = np.concatenate([v for _, v in planes]).astype(float)
+    key = np.concatenate([len(planes) * cols + i for i in range(len(planes))])
     keep = c != 0
     r, j, c, key = r[keep], j[keep], c[keep], key[keep]
     order = np.lexsort((key, r))
     r, j, c = r[order], j[order], c[order]
     fe = np.zeros(n + 1, np.int64)
     np.add.at(fe, r + 1, 1)
-    fe = np.cumsum(fe)
-    h = int(max(0, ((j % n) - r).max())) if r.size else 0
-    dg = 1.0 / cb[-1]
-    return Factor(n, bw, cb, flo, np.ascontiguousarray(fl.ravel()), bcnt,
-                  np.ascontiguousarray(bl.ravel()), dg, fl[:, max(bw, 1) - 1] * dg,
-                  bl[:, 0] * dg, fe, j, c, h)
+    return np.cumsum(fe), j, np.ascontiguousarray(c)
 
 
 @dataclass(frozen=True, eq=False)
@@ -384,16 +424,22 @@ def _band1(pX, Z, s0, o, Ws, pc, c0, t0, t1):
 
 @njit(**_INL)
 def _forward(pX, pFt, pRb, Z, q0, pfnext, ptq, qs, tch, pr, e0, e1, pfo, pfc, b, pf, lo, bw,
-             Ws, pfl, fli, d, c1, pa):
+             Ws, pfl, fli, d, c1, pa, incr, dq):
     """Row of the first sweep: ``y = (f + Rb - C v~ - K u~ - sum U_ji y_j) / U_ii``.
 
-    The term of the previous row ``y_{i-1}`` (the loop-carried dependency) comes last, after the
-    scaling, with the pre-scaled coefficient ``c1``: one fused multiply-add on the critical path.
+    Incremental form (``incr``): ``f`` is the difference of the forcing at this step and at the
+    previous one (``dq`` elements back in the tile) and the entries are those of ``M`` and ``K``
+    on the old ``a`` and ``v``. The term of the previous row ``y_{i-1}`` (the loop-carried
+    dependency) comes last, after the scaling, with the pre-scaled coefficient ``c1``: one fused
+    multiply-add on the critical path.
     """
     s0 = Z
     q = q0
     while q >= 0:
-        s0 = vadd(s0, pload(pFt, q * qs + ptq, Z))
+        o = q * qs + ptq
+        s0 = vadd(s0, pload(pFt, o, Z))
+        if incr:
+            s0 = vsub(s0, pload(pFt, o - dq, Z))
         q = pgeti(pfnext, q)
     if tch:
         s0 = vadd(s0, pload(pRb, pr, Z))
@@ -423,19 +469,30 @@ def _backward(pX, Z, cnt, pa, Ws, pbl, blj, d, c1):
 
 
 @njit(**_INL)
-def _finish(pX, x, Z, pu, pv, bu, bv, big, chk, icw, piwv, b, su, sv, sa):
-    """Corrector of one row chunk (``a = x``); max |u|, the non-finite test ``sum (a - a)`` and,
-    if ``icw``, the row's ICWT partial sums ``sum_lanes w u`` (v, a)."""
+def _finish(pX, x, Z, pu, pv, pa, incr, rho, bu, bv, big, chk, icw, piwv, b, su, sv, sa):
+    """Corrector of one row chunk (``a = x``; incremental form: ``a = x - rho a_old`` at
+    ``pa``); max |u|, the non-finite test ``sum (a - a)`` and, if ``icw``, the row's ICWT partial
+    sums ``sum_lanes w u`` (v, a)."""
     u = vfma(x, bu, pload(pX, pu, Z))
     pstore(pX, pu, u)
     v = vfma(x, bv, pload(pX, pv, Z))
     pstore(pX, pv, v)
+    a = x
+    if incr:
+        a = vfma(pload(pX, pa, Z), -rho, x)
+        pstore(pX, pa, a)
     if icw:
         wv = pload(piwv, b, Z)
         su = vfma(u, wv, su)
         sv = vfma(v, wv, sv)
-        sa = vfma(x, wv, sa)
-    return vmax(big, vabs(u)), vadd(chk, vsub(x, x)), su, sv, sa
+        sa = vfma(a, wv, sa)
+    return vmax(big, vabs(u)), vadd(chk, vsub(a, a)), su, sv, sa
+
+
+@njit(**_INL)
+def _preu(pX, pu, pv, Z, dt):
+    """Incremental form: ``u += dt v`` (old v) in the first sweep."""
+    pstore(pX, pu, vfma(pload(pX, pv, Z), dt, pload(pX, pu, Z)))
 
 
 @njit(**_INL)
@@ -497,11 +554,11 @@ def _lam(pev, pR2, Z, m, Ws, b, pcap, cb_, pD, pN, kb):
 
 
 @njit(**_INL)
-def _scatter(pRb, pQt, Z, pq, Ws, b, pD, pN, kb):
-    """``Rb += N^T Q`` of one wheel."""
+def _scatter(pRb, pQt, Z, pq, Ws, b, pD, pN, kb, sg):
+    """``Rb += sg N^T Q`` of one wheel."""
     g = pload(pQt, pq, Z)
     for a in range(4):
-        f = pgetf(pN, kb + a)
+        f = sg * pgetf(pN, kb + a)
         if f != 0.0:
             o = pgeti(pD, kb + a) * Ws + b
             pstore(pRb, o, vfma(g, f, pload(pRb, o, Z)))
@@ -623,7 +680,7 @@ def _flush_kin(Kt, kf, cols, starts, L, n_w, k0, klo, k1, rec0, T, Ws, kslot, Kv
 
 @njit(cache=True, nogil=True)
 def run_block(cols, starts, nb, Ws, dt, beta, gamma, V, thr,
-              n, h, bw, fe, fj, fc, flo, fl, bcnt, bl, dg, fl1, bl1,
+              n, h, bw, fe, fj, fc, flo, fl, bcnt, bl, dg, fl1, bl1, incr, rho, ie, ij, icf,
               frow, fnext, F64, F32, f32,
               implicit, n_w, mk, wid, D, N, Nx, Nxx, Rw, Av, Au, capinv, dmin,
               has_q, Q64, Q32, q32,
@@ -663,13 +720,13 @@ def run_block(cols, starts, nb, Ws, dt, beta, gamma, V, thr,
     want_kin = kslot.max() >= 0
     n_k = want_kin or kin_icwt
     mx = wid.shape[1]
-    X = np.zeros(3 * n * Ws + 16)
+    X = np.zeros((4 if incr else 3) * n * Ws + 16)
     R2 = np.zeros(n * Ws + 16 if implicit else 16)
     Rb = np.zeros(n * Ws + 16 if (has_q and not implicit) else 16)
     touched = np.zeros(n, dtype=np.uint8)
     ev = np.zeros(mx * Ws + 16 if implicit else 16)
-    Ft = np.zeros(max(1, m_in) * T * Ws + 16)
-    Qt = np.zeros(max(1, n_w) * T * Ws + 16 if has_q else 16)
+    Ft = np.zeros(max(1, m_in) * (T + 1) * Ws + 16)  # steps k0 - 1 .. k1 - 1
+    Qt = np.zeros(max(1, n_w) * (T + 1) * Ws + 16 if has_q else 16)
     Pt = np.zeros(max(1, P) * 3 * T * Ws + 16)
     Kt = np.zeros(3 * max(1, n_w) * T * Ws + 16 if n_k else 16)
     kf = np.zeros(max(1, n_w) * T, dtype=np.uint8)
@@ -679,9 +736,14 @@ def run_block(cols, starts, nb, Ws, dt, beta, gamma, V, thr,
     for l_ in range(L):
         iwv[2 * l_] = iw[cols[l_], 0]
         iwv[2 * l_ + 1] = -iw[cols[l_], 1]
-    fo = np.empty(max(1, fj.size), dtype=np.int64)
-    for e in range(fj.size):
-        fo[e] = fj[e] * Ws
+    if incr:  # entries of the incremental form (M on a, K on v; no predictor)
+        pe_, pj_, pc_ = ie, ij, icf
+    else:
+        pe_, pj_, pc_ = fe, fj, fc
+    fo = np.empty(max(1, pj_.size), dtype=np.int64)
+    for e in range(pj_.size):
+        fo[e] = pj_[e] * Ws
+    hh = 0 if incr else h
     pX = X.ctypes.data
     pR2 = R2.ctypes.data
     pRb = Rb.ctypes.data
@@ -692,7 +754,7 @@ def run_block(cols, starts, nb, Ws, dt, beta, gamma, V, thr,
     pKt = Kt.ctypes.data
     piwv = iwv.ctypes.data
     pfo = fo.ctypes.data
-    pfc = fc.ctypes.data
+    pfc = pc_.ctypes.data
     pfl = fl.ctypes.data
     pbl = bl.ctypes.data
     pfnext = fnext.ctypes.data
@@ -717,54 +779,91 @@ def run_block(cols, starts, nb, Ws, dt, beta, gamma, V, thr,
     oU = 0
     oV = n * Ws
     oA = 2 * n * Ws
+    oY = 3 * n * Ws if incr else oA  # first sweep's y (incremental form: its own plane)
     qs = Ws
+    dqf = m_in * Ws
     act = 0
     for k0 in range(starts[0], nb, T):
         k1 = min(nb, k0 + T)
         if m_in:
             if f32:
-                fchk = _load_tile(pF, True, m_in, S_, nb, cols, starts, L, k0, k1, T, Ws, pFt)
+                fchk = _load_tile(pF, True, m_in, S_, nb, cols, starts, L, k0 - 1, k1, T, Ws, pFt)
             else:
-                fchk = _load_tile(pF, False, m_in, S_, nb, cols, starts, L, k0, k1, T, Ws, pFt)
+                fchk = _load_tile(pF, False, m_in, S_, nb, cols, starts, L, k0 - 1, k1, T, Ws, pFt)
             if not (fchk == 0.0):
                 return -2, k0  # non-finite forcing
         if has_q:
             if q32:
-                fchk = _load_tile(pQ, True, n_w, S_, nb, cols, starts, L, k0, k1, T, Ws, pQt)
+                fchk = _load_tile(pQ, True, n_w, S_, nb, cols, starts, L, k0 - 1, k1, T, Ws, pQt)
             else:
-                fchk = _load_tile(pQ, False, n_w, S_, nb, cols, starts, L, k0, k1, T, Ws, pQt)
+                fchk = _load_tile(pQ, False, n_w, S_, nb, cols, starts, L, k0 - 1, k1, T, Ws, pQt)
             if not (fchk == 0.0):
                 return -3, k0  # non-finite point forces
         for k in range(k0, k1):
             t = k - k0
-            ptf = t * m_in * Ws
+            ptf = (t + 1) * m_in * Ws  # this step's row of the forcing tile
             while act < L and starts[act] <= k:
                 act += 1
             w = min(W4, lane_width(2 * act))
             m = mk[k]
             if m > 0 and has_q and not implicit:  # r += N^T Q (moving loads)
                 for i in range(m):
-                    pq = wid[k, i] * Ws + t * n_w * Ws
+                    pq = wid[k, i] * Ws + (t + 1) * n_w * Ws
                     kb = (k * mx + i) * 4
                     b = 0
                     while b + 32 <= w:
-                        _scatter(pRb, pQt, Z32, pq + b, Ws, b, pD, pN, kb)
+                        _scatter(pRb, pQt, Z32, pq + b, Ws, b, pD, pN, kb, 1.0)
                         b += 32
                     while b + 16 <= w:
-                        _scatter(pRb, pQt, Z16, pq + b, Ws, b, pD, pN, kb)
+                        _scatter(pRb, pQt, Z16, pq + b, Ws, b, pD, pN, kb, 1.0)
                         b += 16
                     if b + 8 <= w:
-                        _scatter(pRb, pQt, Z8, pq + b, Ws, b, pD, pN, kb)
+                        _scatter(pRb, pQt, Z8, pq + b, Ws, b, pD, pN, kb, 1.0)
                         b += 8
                     if b < w:
-                        _scatter(pRb, pQt, Z4, pq + b, Ws, b, pD, pN, kb)
+                        _scatter(pRb, pQt, Z4, pq + b, Ws, b, pD, pN, kb, 1.0)
                     for a in range(4):
                         if N[k, i, a] != 0.0:
                             touched[D[k, i, a]] = 1
+            if incr and k > 0 and mk[k - 1] > 0 and has_q and not implicit:
+                for i in range(mk[k - 1]):  # incremental form: minus last step's N^T Q
+                    pq = wid[k - 1, i] * Ws + t * n_w * Ws
+                    kb = ((k - 1) * mx + i) * 4
+                    b = 0
+                    while b + 32 <= w:
+                        _scatter(pRb, pQt, Z32, pq + b, Ws, b, pD, pN, kb, -1.0)
+                        b += 32
+                    while b + 16 <= w:
+                        _scatter(pRb, pQt, Z16, pq + b, Ws, b, pD, pN, kb, -1.0)
+                        b += 16
+                    if b + 8 <= w:
+                        _scatter(pRb, pQt, Z8, pq + b, Ws, b, pD, pN, kb, -1.0)
+                        b += 8
+                    if b < w:
+                        _scatter(pRb, pQt, Z4, pq + b, Ws, b, pD, pN, kb, -1.0)
+                    for a in range(4):
+                        if N[k - 1, i, a] != 0.0:
+                            touched[D[k - 1, i, a]] = 1
             # ---- forward sweep: predictor (row i + h), r = f - C v~ - K u~, U^T y = r
-            for i in range(-h, n):
-                ip = i + h
-                if ip < n:
+            #      (incremental form: u += dt v, r = df + (1 + rho) M a - dt K v)
+            for i in range(-hh, n):
+                ip = i + hh
+                if incr:
+                    pu = oU + i * Ws
+                    pv = oV + i * Ws
+                    b = 0
+                    while b + 32 <= w:
+                        _preu(pX, pu + b, pv + b, Z32, dt)
+                        b += 32
+                    if b + 16 <= w:
+                        _preu(pX, pu + b, pv + b, Z16, dt)
+                        b += 16
+                    if b + 8 <= w:
+                        _preu(pX, pu + b, pv + b, Z8, dt)
+                        b += 8
+                    if b < w:
+                        _preu(pX, pu + b, pv + b, Z4, dt)
+                elif ip < n:
                     pu = oU + ip * Ws
                     pv = oV + ip * Ws
                     pa = oA + ip * Ws
@@ -784,31 +883,31 @@ def run_block(cols, starts, nb, Ws, dt, beta, gamma, V, thr,
                     continue
                 q0 = uget(frow, i)
                 tch = touched[i] != 0
-                e0 = uget(fe, i)
-                e1 = uget(fe, i + 1)
+                e0 = uget(pe_, i)
+                e1 = uget(pe_, i + 1)
                 lo = uget(flo, i)
-                pf = oA + (i - bw) * Ws
+                pf = oY + (i - bw) * Ws
                 fli = i * bw
                 d = uget(dg, i)
                 c1 = uget(fl1, i)
-                pa = oA + i * Ws
+                pa = oY + i * Ws
                 pr = i * Ws
                 b = 0
                 while b + 32 <= w:
                     _forward(pX, pFt, pRb, Z32, q0, pfnext, ptf + b, qs, tch, pr + b, e0, e1, pfo,
-                             pfc, b, pf + b, lo, bw, Ws, pfl, fli, d, c1, pa + b)
+                             pfc, b, pf + b, lo, bw, Ws, pfl, fli, d, c1, pa + b, incr, dqf)
                     b += 32
                 while b + 16 <= w:
                     _forward(pX, pFt, pRb, Z16, q0, pfnext, ptf + b, qs, tch, pr + b, e0, e1, pfo,
-                             pfc, b, pf + b, lo, bw, Ws, pfl, fli, d, c1, pa + b)
+                             pfc, b, pf + b, lo, bw, Ws, pfl, fli, d, c1, pa + b, incr, dqf)
                     b += 16
                 if b + 8 <= w:
                     _forward(pX, pFt, pRb, Z8, q0, pfnext, ptf + b, qs, tch, pr + b, e0, e1, pfo,
-                             pfc, b, pf + b, lo, bw, Ws, pfl, fli, d, c1, pa + b)
+                             pfc, b, pf + b, lo, bw, Ws, pfl, fli, d, c1, pa + b, incr, dqf)
                     b += 8
                 if b < w:
                     _forward(pX, pFt, pRb, Z4, q0, pfnext, ptf + b, qs, tch, pr + b, e0, e1, pfo,
-                             pfc, b, pf + b, lo, bw, Ws, pfl, fli, d, c1, pa + b)
+                             pfc, b, pf + b, lo, bw, Ws, pfl, fli, d, c1, pa + b, incr, dqf)
                 if tch:
                     for c in range(w):
                         Rb[pr + c] = 0.0
@@ -828,7 +927,8 @@ def run_block(cols, starts, nb, Ws, dt, beta, gamma, V, thr,
                 blj = j * bw
                 d = uget(dg, j)
                 c1 = uget(bl1, j)
-                pa = oA + j * Ws
+                pa = oY + j * Ws
+                pA = oA + j * Ws
                 pu = oU + j * Ws
                 pv = oV + j * Ws
                 ic = uget(icslot, j)
@@ -842,29 +942,29 @@ def run_block(cols, starts, nb, Ws, dt, beta, gamma, V, thr,
                     x32 = _backward(pX, Z32, cnt, pa + b, Ws, pbl, blj, d, c1)
                     if not wood:
                         big32, chk32, su32, sv32, sa32 = _finish(
-                            pX, x32, Z32, pu + b, pv + b, bu, bv, big32, chk32, icw, piwv, b,
-                            su32, sv32, sa32)
+                            pX, x32, Z32, pu + b, pv + b, pA + b, incr, rho, bu, bv, big32, chk32,
+                            icw, piwv, b, su32, sv32, sa32)
                     b += 32
                 if b + 16 <= w:
                     x16 = _backward(pX, Z16, cnt, pa + b, Ws, pbl, blj, d, c1)
                     if not wood:
                         big16, chk16, su16, sv16, sa16 = _finish(
-                            pX, x16, Z16, pu + b, pv + b, bu, bv, big16, chk16, icw, piwv, b,
-                            su16, sv16, sa16)
+                            pX, x16, Z16, pu + b, pv + b, pA + b, incr, rho, bu, bv, big16, chk16,
+                            icw, piwv, b, su16, sv16, sa16)
                     b += 16
                 if b + 8 <= w:
                     x8 = _backward(pX, Z8, cnt, pa + b, Ws, pbl, blj, d, c1)
                     if not wood:
                         big8, chk8, su8, sv8, sa8 = _finish(
-                            pX, x8, Z8, pu + b, pv + b, bu, bv, big8, chk8, icw, piwv, b,
-                            su8, sv8, sa8)
+                            pX, x8, Z8, pu + b, pv + b, pA + b, incr, rho, bu, bv, big8, chk8,
+                            icw, piwv, b, su8, sv8, sa8)
                     b += 8
                 if b < w:
                     x4 = _backward(pX, Z4, cnt, pa + b, Ws, pbl, blj, d, c1)
                     if not wood:
                         big4, chk4, su4, sv4, sa4 = _finish(
-                            pX, x4, Z4, pu + b, pv + b, bu, bv, big4, chk4, icw, piwv, b,
-                            su4, sv4, sa4)
+                            pX, x4, Z4, pu + b, pv + b, pA + b, incr, rho, bu, bv, big4, chk4,
+                            icw, piwv, b, su4, sv4, sa4)
                 if icw:
                     pi_ = t * 3 * nI + ic
                     It[pi_] = _lanesum(su32, su16, su8, su4)
@@ -874,7 +974,7 @@ def run_block(cols, starts, nb, Ws, dt, beta, gamma, V, thr,
                 # ---- Woodbury: e = Q - Av v~ - Au u~ - R y0, lambda = capinv e,
                 #      a = y0 + S0^-1 N^T lambda
                 for i in range(m):
-                    pq = wid[k, i] * Ws + t * n_w * Ws
+                    pq = wid[k, i] * Ws + (t + 1) * n_w * Ws
                     pe = i * Ws
                     kb = (k * mx + i) * 4
                     b = 0
@@ -933,6 +1033,7 @@ def run_block(cols, starts, nb, Ws, dt, beta, gamma, V, thr,
                     d = uget(dg, j)
                     c1 = uget(bl1, j)
                     pa = oA + j * Ws
+                    pA = pa
                     pu = oU + j * Ws
                     pv = oV + j * Ws
                     pj = j * Ws
@@ -946,26 +1047,26 @@ def run_block(cols, starts, nb, Ws, dt, beta, gamma, V, thr,
                     while b + 32 <= w:
                         x32 = _backward2(pX, pR2, Z32, cnt, pj + b, Ws, pbl, blj, d, c1, pa + b)
                         big32, chk32, su32, sv32, sa32 = _finish(
-                            pX, x32, Z32, pu + b, pv + b, bu, bv, big32, chk32, icw, piwv, b,
-                            su32, sv32, sa32)
+                            pX, x32, Z32, pu + b, pv + b, pA + b, incr, rho, bu, bv, big32, chk32,
+                            icw, piwv, b, su32, sv32, sa32)
                         b += 32
                     if b + 16 <= w:
                         x16 = _backward2(pX, pR2, Z16, cnt, pj + b, Ws, pbl, blj, d, c1, pa + b)
                         big16, chk16, su16, sv16, sa16 = _finish(
-                            pX, x16, Z16, pu + b, pv + b, bu, bv, big16, chk16, icw, piwv, b,
-                            su16, sv16, sa16)
+                            pX, x16, Z16, pu + b, pv + b, pA + b, incr, rho, bu, bv, big16, chk16,
+                            icw, piwv, b, su16, sv16, sa16)
                         b += 16
                     if b + 8 <= w:
                         x8 = _backward2(pX, pR2, Z8, cnt, pj + b, Ws, pbl, blj, d, c1, pa + b)
                         big8, chk8, su8, sv8, sa8 = _finish(
-                            pX, x8, Z8, pu + b, pv + b, bu, bv, big8, chk8, icw, piwv, b,
-                            su8, sv8, sa8)
+                            pX, x8, Z8, pu + b, pv + b, pA + b, incr, rho, bu, bv, big8, chk8,
+                            icw, piwv, b, su8, sv8, sa8)
                         b += 8
                     if b < w:
                         x4 = _backward2(pX, pR2, Z4, cnt, pj + b, Ws, pbl, blj, d, c1, pa + b)
                         big4, chk4, su4, sv4, sa4 = _finish(
-                            pX, x4, Z4, pu + b, pv + b, bu, bv, big4, chk4, icw, piwv, b,
-                            su4, sv4, sa4)
+                            pX, x4, Z4, pu + b, pv + b, pA + b, incr, rho, bu, bv, big4, chk4,
+                            icw, piwv, b, su4, sv4, sa4)
                     if icw:
                         pi_ = t * 3 * nI + ic
                         It[pi_] = _lanesum(su32, su16, su8, su4)
@@ -1167,7 +1268,9 @@ def run_columns(fac: Factor, dt: float, beta: float, gamma: float, *, S: int, nb
         Ws = ((lane_width(2 * cols.size) + 7) // 8) * 8
         return run_block(cols, np.ascontiguousarray(start[cols]), nb, Ws, dt, beta, gamma, V,
                          threshold, n, fac.h, fac.bw, fac.fe, fac.fj, fac.fc, fac.flo, fac.fl,
-                         fac.bcnt, fac.bl, fac.dg, fac.fl1, fac.bl1, frow, fnext, F64, F32, f32,
+                         fac.bcnt, fac.bl, fac.dg, fac.fl1, fac.bl1,
+                         fac.incr and not implicit and INCREMENTAL, fac.rho, fac.ie, fac.ij,
+                         fac.ic, frow, fnext, F64, F32, f32,
                          implicit, n_w, mk, wid, D, N, Nx, Nxx, R, Av, Au, cap, dmin,
                          has_q, Q64, Q32, q32, record_from, pptr, pidx, pw,
                          out_p.view(np.float64), kslot, K64, K32, k32, kin_icwt, kpart[ib],
