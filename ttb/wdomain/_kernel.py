@@ -102,6 +102,7 @@ from ttb.wdomain._simd import (
     pload2d,
     pload2s,
     pstore,
+    pstore2s,
     uget,
     vabs,
     vadd,
@@ -490,6 +491,18 @@ def _finish(pX, x, Z, pu, pv, pa, incr, rho, bu, bv, big, chk, icw, piwv, b, su,
 
 
 @njit(**_INL)
+def _zero(p, o, w, Z32, Z4):
+    """``((double*) p)[o : o + w] = 0`` (``w`` a multiple of 4)."""
+    b = 0
+    while b + 32 <= w:
+        pstore(p, o + b, Z32)
+        b += 32
+    while b < w:
+        pstore(p, o + b, Z4)
+        b += 4
+
+
+@njit(**_INL)
 def _preu(pX, pu, pv, Z, dt):
     """Incremental form: ``u += dt v`` (old v) in the first sweep."""
     pstore(pX, pu, vfma(pload(pX, pv, Z), dt, pload(pX, pu, Z)))
@@ -642,40 +655,36 @@ def lane_width(lanes):
 
 
 @njit(cache=True, nogil=True)
-def _flush_probes(Pt, cols, starts, L, P, k0, klo, k1, rec0, T, Ws, out_p):
+def _flush_probes(pPt, cols, starts, L, P, S, nrec, k0, klo, k1, rec0, T, Ws, pout):
+    """Probe tile (P, 3, T, Ws) -> complex output (P, 3, S, nrec) (data pointer ``pout``)."""
+    Z2 = vsplat2(0.0)
     for p in range(P):
         for r in range(3):
             for l_ in range(L):
                 if starts[l_] >= k1:
                     break
-                s = cols[l_]
-                base = ((p * 3 + r) * T - k0) * Ws + 2 * l_
+                src = ((p * 3 + r) * T - k0) * Ws + 2 * l_
+                dst = ((p * 3 + r) * S + cols[l_]) * nrec * 2 - 2 * rec0
                 for k in range(klo, k1):
-                    o = base + k * Ws
-                    kk = 2 * (k - rec0)
-                    out_p[p, r, s, kk] = Pt[o]
-                    out_p[p, r, s, kk + 1] = Pt[o + 1]
+                    pstore(pout, dst + 2 * k, pload(pPt, src + k * Ws, Z2))
 
 
 @njit(cache=True, nogil=True)
-def _flush_kin(Kt, kf, cols, starts, L, n_w, k0, klo, k1, rec0, T, Ws, kslot, Kv):
+def _put_kin(pKt, act, colo, kslot, n_w, S, nrec, j, kk, Ws, pK, k32):
+    """Stored components of one wheel's kinematics (scratch ``(3, Ws)``) -> output
+    (nk, n_w, S, nrec) complex128 or complex64 (data pointer ``pK``) at record step ``kk``."""
+    Z2 = vsplat2(0.0)
     for c in range(3):
         sl = kslot[c]
         if sl < 0:
             continue
-        for j in range(n_w):
-            for l_ in range(L):
-                if starts[l_] >= k1:
-                    break
-                s = cols[l_]
-                base = (c * n_w + j) * T * Ws + 2 * l_
-                for k in range(klo, k1):
-                    t = k - k0
-                    if kf[j * T + t]:
-                        o = base + t * Ws
-                        kk = 2 * (k - rec0)
-                        Kv[sl, j, s, kk] = Kt[o]
-                        Kv[sl, j, s, kk + 1] = Kt[o + 1]
+        base = (sl * n_w + j) * S * nrec * 2 + 2 * kk
+        for l_ in range(act):
+            v = pload(pKt, c * Ws + 2 * l_, Z2)
+            if k32:
+                pstore2s(pK, base + colo[l_], v)
+            else:
+                pstore(pK, base + colo[l_], v)
 
 
 @njit(cache=True, nogil=True)
@@ -712,6 +721,7 @@ def run_block(cols, starts, nb, Ws, dt, beta, gamma, V, thr,
     P = pptr.size - 1
     m_in = F64.shape[0] if not f32 else F32.shape[0]
     S_ = iw.shape[0]
+    nrec = nb - rec0
     pF = F32.ctypes.data if f32 else F64.ctypes.data
     pQ = Q32.ctypes.data if q32 else Q64.ctypes.data
     icslot = np.full(n, -1, dtype=np.int64)
@@ -728,7 +738,10 @@ def run_block(cols, starts, nb, Ws, dt, beta, gamma, V, thr,
     Ft = np.zeros(max(1, m_in) * (T + 1) * Ws + 16)  # steps k0 - 1 .. k1 - 1
     Qt = np.zeros(max(1, n_w) * (T + 1) * Ws + 16 if has_q else 16)
     Pt = np.zeros(max(1, P) * 3 * T * Ws + 16)
-    Kt = np.zeros(3 * max(1, n_w) * T * Ws + 16 if n_k else 16)
+    Kt = np.zeros(3 * Ws + 16)  # kinematics of one wheel (scratch)
+    colo = np.empty(L, dtype=np.int64)
+    for l_ in range(L):
+        colo[l_] = cols[l_] * nrec * 2
     kf = np.zeros(max(1, n_w) * T, dtype=np.uint8)
     KI = np.zeros(T * 3 * max(1, n_w))
     It = np.zeros(T * 3 * max(1, nI))
@@ -909,8 +922,7 @@ def run_block(cols, starts, nb, Ws, dt, beta, gamma, V, thr,
                     _forward(pX, pFt, pRb, Z4, q0, pfnext, ptf + b, qs, tch, pr + b, e0, e1, pfo,
                              pfc, b, pf + b, lo, bw, Ws, pfl, fli, d, c1, pa + b, incr, dqf)
                 if tch:
-                    for c in range(w):
-                        Rb[pr + c] = 0.0
+                    _zero(pRb, pr, w, Z32, Z4)
                     touched[i] = 0
             # ---- backward sweep: U x = y, the corrector and the streamed ICWT of the row
             big32 = Z32
@@ -1074,11 +1086,9 @@ def run_block(cols, starts, nb, Ws, dt, beta, gamma, V, thr,
                         It[pi_ + 2 * nI] = _lanesum(sa32, sa16, sa8, sa4)
                     jz = j + bw + 1
                     if jz < n:
-                        for c in range(w):
-                            R2[jz * Ws + c] = 0.0
+                        _zero(pR2, jz * Ws, w, Z32, Z4)
                 for j in range(min(bw + 1, n)):
-                    for c in range(w):
-                        R2[j * Ws + c] = 0.0
+                    _zero(pR2, j * Ws, w, Z32, Z4)
             big = max(max(vhmax(big32), vhmax(big16)), max(vhmax(big8), vhmax(big4)))
             chk = _lanesum(chk32, chk16, chk8, chk4)
             if not (big < thr) or not (chk == 0.0):
@@ -1113,9 +1123,9 @@ def run_block(cols, starts, nb, Ws, dt, beta, gamma, V, thr,
                         j = wid[k, i]
                         kf[j * T + t] = 1
                         kb = (k * mx + i) * 4
-                        pk0 = ((0 * n_w + j) * T + t) * Ws
-                        pk1 = ((1 * n_w + j) * T + t) * Ws
-                        pk2 = ((2 * n_w + j) * T + t) * Ws
+                        pk0 = 0
+                        pk1 = Ws
+                        pk2 = 2 * Ws
                         a32 = (Z32, Z32, Z32)
                         a16 = (Z16, Z16, Z16)
                         a8 = (Z8, Z8, Z8)
@@ -1144,17 +1154,14 @@ def run_block(cols, starts, nb, Ws, dt, beta, gamma, V, thr,
                             for c in range(3):
                                 KI[(t * 3 + c) * n_w + j] = _lanesum(a32[c], a16[c], a8[c],
                                                                      a4[c])
+                        if want_kin:  # straight from the one-wheel scratch to the output
+                            _put_kin(pKt, act, colo, kslot, n_w, S_, nrec, j, k - rec0, Ws,
+                                     K32.ctypes.data if k32 else K64.ctypes.data, k32)
         # ---- end of tile: write out
         klo = max(k0, rec0)
         if k1 > klo:
-            _flush_probes(Pt, cols, starts, L, P, k0, klo, k1, rec0, T, Ws, out_p)
-            if want_kin:
-                if k32:
-                    _flush_kin(Kt, kf, cols, starts, L, n_w, k0, klo, k1, rec0, T, Ws, kslot,
-                               K32)
-                else:
-                    _flush_kin(Kt, kf, cols, starts, L, n_w, k0, klo, k1, rec0, T, Ws, kslot,
-                               K64)
+            _flush_probes(pPt, cols, starts, L, P, S_, nrec, k0, klo, k1, rec0, T, Ws,
+                          out_p.ctypes.data)
             if kin_icwt:
                 for k in range(klo, k1):
                     t = k - k0

@@ -28,7 +28,8 @@ __all__ = ["f64x32", "f64x16", "f64x8", "f64x4", "vload", "vstore", "vsplat32", 
            "vsplat8", "vsplat4",
            "vfma", "vadd", "vsub", "vmul", "vabs", "vmax", "vhsum", "vfold", "vhmax", "uget",
            "pload",
-           "pstore", "pgetf", "pgeti", "psetf", "f64x2", "vsplat2", "pload2d", "pload2s"]
+           "pstore", "pgetf", "pgeti", "psetf", "f64x2", "vsplat2", "pload2d", "pload2s",
+           "pstore2s"]
 
 _I32 = ir.IntType(32)
 
@@ -379,3 +380,20 @@ def _make_pload2(llelem, ext: bool):
 
 pload2d = _make_pload2(ir.DoubleType(), False)
 pload2s = _make_pload2(ir.FloatType(), True)
+
+
+@intrinsic
+def pstore2s(typingctx, p, off, v):
+    """``((float*) p)[off : off + 2] = v`` (an ``f64x2`` rounded to float32)."""
+    if not (isinstance(p, types.Integer) and isinstance(off, types.Integer) and v == f64x2):
+        return None
+
+    def codegen(context, builder, sig, args):
+        vt = ir.VectorType(ir.FloatType(), 2)
+        base = _raw(builder, args[0], sig.args[0], ir.FloatType())
+        o = context.cast(builder, args[1], sig.args[1], types.intp)
+        q = builder.bitcast(builder.gep(base, [o]), vt.as_pointer())
+        builder.store(builder.fptrunc(args[2], vt), q, align=4)
+        return context.get_dummy_value()
+
+    return types.none(p, off, v), codegen
