@@ -460,6 +460,49 @@ def _forward(pX, pFt, pRb, Z, q0, pfnext, ptq, qs, tch, pr, e0, e1, pfo, pfc, b,
 
 
 @njit(**_INL)
+def _forward4(pX, pFt, pRb, Z, q0, pfnext, ptq, qs, tch, pr, e0, e1, pfo, pfc, b, pf, lo, bw,
+             Ws, pfl, fli, d, c1, pa, incr, dq):
+    """``_forward`` with four partial sums (narrow chunks: latency rather than throughput).
+
+    Row of the first sweep: ``y = (f + Rb - C v~ - K u~ - sum U_ji y_j) / U_ii``.
+
+    Incremental form (``incr``): ``f`` is the difference of the forcing at this step and at the
+    previous one (``dq`` elements back in the tile) and the entries are those of ``M`` and ``K``
+    on the old ``a`` and ``v``. The term of the previous row ``y_{i-1}`` (the loop-carried
+    dependency) comes last, after the scaling, with the pre-scaled coefficient ``c1``: one fused
+    multiply-add on the critical path.
+    """
+    s0 = Z
+    q = q0
+    while q >= 0:
+        o = q * qs + ptq
+        s0 = vadd(s0, pload(pFt, o, Z))
+        if incr:
+            s0 = vsub(s0, pload(pFt, o - dq, Z))
+        q = pgeti(pfnext, q)
+    if tch:
+        s0 = vadd(s0, pload(pRb, pr, Z))
+    s1 = Z
+    s2 = Z
+    s3 = Z
+    e = e0
+    while e + 4 <= e1:
+        s0 = vfma(pload(pX, pgeti(pfo, e) + b, Z), pgetf(pfc, e), s0)
+        s1 = vfma(pload(pX, pgeti(pfo, e + 1) + b, Z), pgetf(pfc, e + 1), s1)
+        s2 = vfma(pload(pX, pgeti(pfo, e + 2) + b, Z), pgetf(pfc, e + 2), s2)
+        s3 = vfma(pload(pX, pgeti(pfo, e + 3) + b, Z), pgetf(pfc, e + 3), s3)
+        e += 4
+    while e < e1:
+        s0 = vfma(pload(pX, pgeti(pfo, e) + b, Z), pgetf(pfc, e), s0)
+        e += 1
+    s2, s3 = _band(pX, Z, s2, s3, pf, Ws, pfl, fli, lo, bw - 1)
+    y = vmul(vadd(vadd(s0, s1), vadd(s2, s3)), d)
+    if lo < bw:
+        y = vfma(pload(pX, pa - Ws, Z), c1, y)
+    pstore(pX, pa, y)
+
+
+@njit(**_INL)
 def _backward(pX, Z, cnt, pa, Ws, pbl, blj, d, c1):
     """Row of the back substitution ``x = (y - sum U_jt x_t) / U_jj`` (in place, returned)."""
     x = vmul(_band1(pX, Z, pload(pX, pa, Z), pa + Ws, Ws, pbl, blj, 1, cnt), d)
@@ -915,11 +958,11 @@ def run_block(cols, starts, nb, Ws, dt, beta, gamma, V, thr,
                              pfc, b, pf + b, lo, bw, Ws, pfl, fli, d, c1, pa + b, incr, dqf)
                     b += 16
                 if b + 8 <= w:
-                    _forward(pX, pFt, pRb, Z8, q0, pfnext, ptf + b, qs, tch, pr + b, e0, e1, pfo,
+                    _forward4(pX, pFt, pRb, Z8, q0, pfnext, ptf + b, qs, tch, pr + b, e0, e1, pfo,
                              pfc, b, pf + b, lo, bw, Ws, pfl, fli, d, c1, pa + b, incr, dqf)
                     b += 8
                 if b < w:
-                    _forward(pX, pFt, pRb, Z4, q0, pfnext, ptf + b, qs, tch, pr + b, e0, e1, pfo,
+                    _forward4(pX, pFt, pRb, Z4, q0, pfnext, ptf + b, qs, tch, pr + b, e0, e1, pfo,
                              pfc, b, pf + b, lo, bw, Ws, pfl, fli, d, c1, pa + b, incr, dqf)
                 if tch:
                     _zero(pRb, pr, w, Z32, Z4)

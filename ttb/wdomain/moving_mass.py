@@ -26,9 +26,10 @@ a rank-``m`` term (``m`` wheels on the rail), solved by the Woodbury identity:
 ``lambda_j = Q_j - m_w z_j''`` being the contact forces. The capacitance matrix depends on the
 step only, never on the column: it is formed and inverted once per step, before the time loop,
 and applied to all columns (:func:`ttb.wdomain._kernel.prepare_contact`, parallel over the
-steps; returned as ``out["contact"]`` so that a later call with the same ``point`` can skip it).
-The correction ``S0^-1 N^T lambda`` is a second banded solve whose forward sweep starts at the
-first contact DOF.
+steps; returned as ``out["contact"]`` so that a later call with the same ``point`` can skip it,
+and ``out["contact"].tail(nb)`` serves a b-grid that is a suffix of this one, e.g. a block with a
+shorter lead-in). The correction ``S0^-1 N^T lambda`` is a second banded solve whose forward
+sweep starts at the first contact DOF.
 
 A column is identically zero before its start step ``start[s]``: its state before that step
 is zero (``u = v = a = 0``) and ``start[s]`` is its first Newmark step, so the record equals a
@@ -40,7 +41,8 @@ The time loop is the compiled engine :mod:`ttb.wdomain._kernel` shared with
 :func:`ttb.wdomain.along_b.integrate` (numba, explicit SIMD vectors, no GIL): the columns are
 split into blocks balanced by their number of active steps, one thread per block, all of a
 block's columns the lanes of one multi-right-hand-side sweep (layout, sweeps and tiling are
-described there). ``m_w = 0`` is the LTI system driven by ``N^T Q``.
+described there). ``m_w = 0`` is the LTI system driven by ``N^T Q`` (with average
+acceleration the engine then takes its cheaper, algebraically equivalent incremental form).
 
 References
 ----------
