@@ -91,7 +91,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
-from numba import njit, prange
+from numba import njit
 from numpy.typing import NDArray
 from scipy.linalg import cho_solve_banded, cholesky_banded
 
@@ -296,11 +296,25 @@ def prepare_contact(fac: Factor, dofs, N, Nx, Nxx, dt, beta, gamma, V, m_w) -> C
         Gc = np.zeros((n, 1))
     mk = _count_active(dofs)
     mx = max(1, int(mk.max())) if mk.size else 1
-    out = _contact_data(dofs, np.ascontiguousarray(N, dtype=float),
-                        np.ascontiguousarray(Nx, dtype=float),
-                        np.ascontiguousarray(Nxx, dtype=float), mk, mx, Gc, cidx, float(dt),
-                        float(beta), float(gamma), float(V), float(m_w), n)
-    return Contact(contact_key(fac, dt, beta, gamma, V, m_w, n_w, nb), mk, *out)
+    wid = np.zeros((nb, mx), dtype=np.int64)
+    D = np.zeros((nb, mx, 4), dtype=np.int64)
+    W = np.zeros((6, nb, mx, 4))  # N, Nx, Nxx, R, Av, Au
+    capinv = np.zeros((nb if implicit else 1, mx, mx))
+    dmin = np.full(nb, n, dtype=np.int64)
+    args = (dofs, np.ascontiguousarray(N, dtype=float), np.ascontiguousarray(Nx, dtype=float),
+            np.ascontiguousarray(Nxx, dtype=float), Gc, cidx, float(dt), float(beta),
+            float(gamma), float(V), float(m_w), wid, D, W, capinv, dmin)
+    # plain threads over step ranges (nogil), not numba's parallel layer: safe when the
+    # integrators themselves are called from several threads
+    workers = min(os.cpu_count() or 1, max(1, nb // 2048))
+    edges = np.linspace(0, nb, workers + 1).astype(np.int64)
+    if workers == 1:
+        _contact_data(0, nb, *args)
+    else:
+        with ThreadPoolExecutor(max_workers=workers) as ex:
+            list(ex.map(lambda i: _contact_data(edges[i], edges[i + 1], *args), range(workers)))
+    return Contact(contact_key(fac, dt, beta, gamma, V, m_w, n_w, nb), mk, wid, D, W[0], W[1],
+                   W[2], W[3], W[4], W[5], capinv, dmin)
 
 
 @njit(cache=True, nogil=True)
@@ -318,27 +332,19 @@ def _count_active(dofs):
     return mk
 
 
-@njit(cache=True, nogil=True, parallel=True)
-def _contact_data(dofs, Nw, Nxw, Nxxw, mk, mx, Gc, cidx, dt, beta, gamma, V, mw, n):
-    """Per step (parallel over steps): wid, D, N, Nx, Nxx, R, Av, Au, capinv, dmin.
+@njit(cache=True, nogil=True)
+def _contact_data(k_lo, k_hi, dofs, Nw, Nxw, Nxxw, Gc, cidx, dt, beta, gamma, V, mw, wid, D, W,
+                  capinv, dmin):
+    """Steps ``k_lo .. k_hi - 1``: wid, D, weights ``W = (N, Nx, Nxx, R, Av, Au)``, capinv, dmin.
 
     An entry without DOF is redirected to a valid DOF of the same wheel with zero weights.
     ``capinv[k] = (I + R G N^T)^-1`` with ``G = S0^-1`` at the contact DOFs (``mw > 0``).
     """
-    n_w, nb, _ = dofs.shape
-    wid = np.zeros((nb, mx), dtype=np.int64)
-    D = np.zeros((nb, mx, 4), dtype=np.int64)
-    N = np.zeros((nb, mx, 4))
-    Nx = np.zeros((nb, mx, 4))
-    Nxx = np.zeros((nb, mx, 4))
-    R = np.zeros((nb, mx, 4))
-    Av = np.zeros((nb, mx, 4))
-    Au = np.zeros((nb, mx, 4))
+    n_w = dofs.shape[0]
+    N, Nx, Nxx, R, Av, Au = W[0], W[1], W[2], W[3], W[4], W[5]
     implicit = mw != 0.0
-    capinv = np.zeros((nb if implicit else 1, mx, mx))
-    dmin = np.full(nb, n, dtype=np.int64)
     bu = beta * dt * dt
-    for k in prange(nb):
+    for k in range(k_lo, k_hi):
         m = 0
         for j in range(n_w):
             d0 = -1
@@ -383,7 +389,6 @@ def _contact_data(dofs, Nw, Nxw, Nxxw, mk, mx, Gc, cidx, dt, beta, gamma, V, mw,
                                 s += ra * Gc[D[k, j, b], da] * N[k, j, b]
                     cap[i, j] = s + (1.0 if i == j else 0.0)
             capinv[k, :m, :m] = np.linalg.inv(cap)
-    return wid, D, N, Nx, Nxx, R, Av, Au, capinv, dmin
 
 
 # ------------------------------------------------------------------------------------------
