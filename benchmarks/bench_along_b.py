@@ -13,7 +13,7 @@ leads (geometric between the previous block's L_b and this one's) -- and random 
        (the paper coupling's track pass).
 
 Every pass is timed ``--repeat`` times (median, the configurations interleaved) with the default
-threads (``min(cpu_count, S // 8)`` per call), two threads and, as the baseline measured in the
+threads (``min(cpu_count, S // 2)`` per call), two threads and, as the baseline measured in the
 same run, one thread; a plain SciPy per-step loop (banded Cholesky solve of all columns, sparse
 products; for P without the moving mass) on a few columns and steps of the first block gives a
 second reference, extrapolated to the pass. Prints seconds and microseconds per column-step (the

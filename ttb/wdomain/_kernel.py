@@ -78,9 +78,12 @@ block's own accumulator) at the end of the tile.
 Threads
 -------
 :func:`run_columns` splits the columns into ``workers`` blocks (default
-``min(cpu_count, max(1, S // 8))``: a thread needs about 8 columns to run efficiently) balanced by
+``min(cpu_count, max(1, S // 2))``: two columns cost a thread about as much as one) balanced by
 their active steps (longest-processing-time first) and runs one :func:`run_block` per thread
-(numba, no GIL).
+(numba, no GIL). A thread's cost per step hardly falls below that of a 4-lane chunk, so few
+columns per call are inefficient: the work of a column is its lead-in plus the record whatever
+the block's lead-in, so calls with more columns (larger blocks) are cheaper per column-step.
+On a loaded machine (the other core busy) one thread can be faster than two.
 """
 
 from __future__ import annotations
@@ -123,7 +126,7 @@ from ttb.wdomain._simd import (
 __all__ = ["Factor", "Contact", "factor", "prepare_contact", "run_columns"]
 
 TILE = 32  # steps per data tile
-MIN_COLUMNS_PER_THREAD = 8  # default threads: min(cpu_count, S // 8) (at least 1)
+MIN_COLUMNS_PER_THREAD = 2  # default threads: min(cpu_count, S // 2) (at least 1)
 INCREMENTAL = True  # use the incremental form of the LTI step where it applies
 
 
@@ -1312,7 +1315,7 @@ def run_columns(fac: Factor, dt: float, beta: float, gamma: float, *, S: int, nb
     if icwt_weights is not None:
         iw[:, 0] = np.real(icwt_weights)
         iw[:, 1] = np.imag(icwt_weights)
-    if workers is None:  # a thread needs ~8 columns (16 lanes) to run its sweeps efficiently
+    if workers is None:  # two columns cost a thread about as much as one
         workers = min(os.cpu_count() or 1, max(1, S // MIN_COLUMNS_PER_THREAD))
     blocks = _blocks(nb - start, min(int(workers), S))
     ipart = [np.zeros((3, idofs.size, nb if idofs.size else 0)) for _ in blocks]

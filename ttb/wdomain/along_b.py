@@ -234,7 +234,7 @@ def integrate(M, C, K, dt: float, beta: float = 0.25, gamma: float = 0.5, *,
     columns_per_group : int
         Columns sharing the earliest start of their group (see ``start``), >= 1.
     workers : int, optional
-        Threads (column blocks); default ``min(os.cpu_count(), max(1, S // 8))``.
+        Threads (column blocks); default ``min(os.cpu_count(), max(1, S // 2))``.
     kin_components, kin_dtype, kin_icwt
         As in :func:`ttb.wdomain.moving_mass.integrate_moving_mass`: the stored components of
         ``kin`` and its dtype (complex128 or complex64); ``kin_icwt=True`` adds

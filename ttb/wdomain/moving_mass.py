@@ -202,8 +202,8 @@ def integrate_moving_mass(
         Number of columns ``S`` when neither ``forcing`` nor ``point_forces`` is given (the
         response is then zero; for interface symmetry with :func:`ttb.wdomain.along_b.integrate`).
     workers : int, optional
-        Threads (column blocks); default ``min(os.cpu_count(), max(1, S // 8))`` (a thread
-        runs its sweeps efficiently from about 8 columns on).
+        Threads (column blocks); default ``min(os.cpu_count(), max(1, S // 2))`` (one column
+        costs a thread about as much as two; on a loaded machine fewer threads may be faster).
     kin_components : sequence of distinct ints in (0, 1, 2)
         The components of ``out["kin"]``, in this order (default all three).
     kin_dtype : complex128 (default) or complex64
