@@ -71,9 +71,10 @@ Data tiles
 Forcing ``(m, S, nb)`` and point forces ``(n_w, S, nb)`` (complex128 or complex64, read as they
 are) are copied tile by tile (``TILE`` steps, all columns of the block) into step-major lane
 buffers: one contiguous run of ``TILE`` values per (input, column) instead of ``m S`` strided
-streams per step; the copy also checks that the values are finite. Probes, wheel kinematics and
-the inverse transforms are gathered per tile likewise and written out (the ICWT sums into this
-block's own accumulator) at the end of the tile.
+streams per step; the copy also checks that the values are finite. Probes and the inverse
+transforms are gathered per tile likewise and written out (the ICWT sums into this block's own
+accumulator) at the end of the tile; the wheel kinematics (large: up to 3 x n_w x S values per
+step) go from a one-wheel scratch straight to the output.
 
 Threads
 -------
