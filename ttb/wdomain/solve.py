@@ -66,6 +66,8 @@ from ttb.wdomain.padding import envelope_half_width, lead_in_steps
 __all__ = ["CwtOptions", "solve_cwt", "PAPER_ENERGY_TOL"]
 
 PAPER_ENERGY_TOL = 0.10
+#: Private switch: reuse the per-step contact data of the widest b-grid in the paper coupling
+#: (measured: 3.3 s of the 9.9 s of an iteration at 100 scales, for 0.3 GB).
 _CACHE_CONTACT = True
 COUPLINGS = ("paper", "exact")
 INERTIAS = ("implicit", "lagged")
