@@ -433,16 +433,9 @@ def _band1(pX, Z, s0, o, Ws, pc, c0, t0, t1):
 
 
 @njit(**_INL)
-def _forward(pX, pFt, pRb, Z, q0, pfnext, ptq, qs, tch, pr, e0, e1, pfo, pfc, b, pf, lo, bw,
-             Ws, pfl, fli, d, c1, pa, incr, dq):
-    """Row of the first sweep: ``y = (f + Rb - C v~ - K u~ - sum U_ji y_j) / U_ii``.
-
-    Incremental form (``incr``): ``f`` is the difference of the forcing at this step and at the
-    previous one (``dq`` elements back in the tile) and the entries are those of ``M`` and ``K``
-    on the old ``a`` and ``v``. The term of the previous row ``y_{i-1}`` (the loop-carried
-    dependency) comes last, after the scaling, with the pre-scaled coefficient ``c1``: one fused
-    multiply-add on the critical path.
-    """
+def _forcing_rows(pFt, pRb, Z, q0, pfnext, ptq, qs, tch, pr, incr, dq):
+    """Forcing of one row from the tile (its step difference in the incremental form), plus
+    the row's extra right-hand side ``Rb`` where ``tch``: the start of a first-sweep sum."""
     s0 = Z
     q = q0
     while q >= 0:
@@ -453,6 +446,21 @@ def _forward(pX, pFt, pRb, Z, q0, pfnext, ptq, qs, tch, pr, e0, e1, pfo, pfc, b,
         q = pgeti(pfnext, q)
     if tch:
         s0 = vadd(s0, pload(pRb, pr, Z))
+    return s0
+
+
+@njit(**_INL)
+def _forward(pX, pFt, pRb, Z, q0, pfnext, ptq, qs, tch, pr, e0, e1, pfo, pfc, b, pf, lo, bw,
+             Ws, pfl, fli, d, c1, pa, incr, dq):
+    """Row of the first sweep: ``y = (f + Rb - C v~ - K u~ - sum U_ji y_j) / U_ii``.
+
+    Incremental form (``incr``): ``f`` is the difference of the forcing at this step and at the
+    previous one (``dq`` elements back in the tile) and the entries are those of ``M`` and ``K``
+    on the old ``a`` and ``v``. The term of the previous row ``y_{i-1}`` (the loop-carried
+    dependency) comes last, after the scaling, with the pre-scaled coefficient ``c1``: one fused
+    multiply-add on the critical path.
+    """
+    s0 = _forcing_rows(pFt, pRb, Z, q0, pfnext, ptq, qs, tch, pr, incr, dq)
     s1 = Z
     e = e0
     while e + 2 <= e1:
@@ -481,16 +489,7 @@ def _forward4(pX, pFt, pRb, Z, q0, pfnext, ptq, qs, tch, pr, e0, e1, pfo, pfc, b
     dependency) comes last, after the scaling, with the pre-scaled coefficient ``c1``: one fused
     multiply-add on the critical path.
     """
-    s0 = Z
-    q = q0
-    while q >= 0:
-        o = q * qs + ptq
-        s0 = vadd(s0, pload(pFt, o, Z))
-        if incr:
-            s0 = vsub(s0, pload(pFt, o - dq, Z))
-        q = pgeti(pfnext, q)
-    if tch:
-        s0 = vadd(s0, pload(pRb, pr, Z))
+    s0 = _forcing_rows(pFt, pRb, Z, q0, pfnext, ptq, qs, tch, pr, incr, dq)
     s1 = Z
     s2 = Z
     s3 = Z
