@@ -183,10 +183,55 @@ class Factor:
     ie: NDArray
     ij: NDArray
     ic: NDArray
+    lr_rows: NDArray
+    lr_Ut: NDArray
+    lr_D: NDArray
+    lr_Y: NDArray
+    lr_H: NDArray
+
+    @property
+    def rank(self) -> int:
+        """Rank ``r`` of the low-rank damping term (0: none)."""
+        return int(self.lr_Ut.shape[0])
 
 
-def factor(M, C, K, dt: float, beta: float, gamma: float) -> Factor:
-    """Factor ``S0 = M + gamma dt C + beta dt^2 K`` (LinAlgError if not positive definite)."""
+def _lowrank_data(cb: NDArray, n: int, lowrank, dt: float, gamma: float
+                  ) -> tuple[NDArray, NDArray, NDArray, NDArray, NDArray]:
+    """``rows, U^T, D, Y = S0^-1 U, H = E (I + U^T Y E)^-1`` (``E = gamma dt D``) of the
+    low-rank damping term ``U D U^T`` on ``rows`` (empty arrays if ``lowrank`` is None)."""
+    if lowrank is None:
+        return (np.zeros(0, np.int64), np.zeros((0, 0)), np.zeros((0, 0)), np.zeros((n, 0)),
+                np.zeros((0, 0)))
+    rows, U, D = lowrank
+    rows = np.ascontiguousarray(rows, dtype=np.int64)
+    U = np.asarray(U, dtype=float)
+    D = np.asarray(D, dtype=float)
+    r = U.shape[1] if U.ndim == 2 else -1
+    if rows.ndim != 1 or U.shape != (rows.size, r) or D.shape != (r, r):
+        raise ValueError(f"damping_lowrank must be (rows (k,), U (k, r), D (r, r)); got shapes "
+                         f"{rows.shape}, {U.shape}, {D.shape}")
+    if rows.size and (rows.min() < 0 or rows.max() >= n or np.unique(rows).size != rows.size):
+        raise ValueError(f"damping_lowrank rows must be distinct DOFs in [0, {n})")
+    if not (np.all(np.isfinite(U)) and np.all(np.isfinite(D))):
+        raise ValueError("damping_lowrank U and D must be finite")
+    Uf = np.zeros((n, r))
+    Uf[rows] = U
+    Y = np.ascontiguousarray(cho_solve_banded((cb, False), Uf))
+    E = (gamma * dt) * D
+    H = E @ np.linalg.inv(np.eye(r) + (U.T @ Y[rows]) @ E)
+    H = 0.5 * (H + H.T)
+    return (rows, np.ascontiguousarray(U.T), np.ascontiguousarray(D), Y,
+            np.ascontiguousarray(H))
+
+
+def factor(M, C, K, dt: float, beta: float, gamma: float, lowrank=None) -> Factor:
+    """Factor ``S0 = M + gamma dt C + beta dt^2 K`` (LinAlgError if not positive definite).
+
+    ``lowrank = (rows, U, D)``: a constant low-rank damping term ``U D U^T`` on the DOFs
+    ``rows`` completes ``C`` (the deck's modal damping); it stays out of the banded factor and
+    is carried by the Woodbury identity (``S = S0 + gamma dt U D U^T``,
+    ``S^-1 = S0^-1 - Y H Y^T``, ``Y = S0^-1 U``, ``H = E (I + U^T Y E)^-1``, ``E = gamma dt D``).
+    """
     M, C, K = (sp.csr_matrix(A, dtype=float) for A in (M, C, K))
     n = M.shape[0]
     S0 = sp.csr_matrix(M + (gamma * dt) * C + (beta * dt * dt) * K)
@@ -226,9 +271,10 @@ def factor(M, C, K, dt: float, beta: float, gamma: float) -> Factor:
     kv2 = np.asarray(K[rmk, pmk.indices]).ravel() if pmk.nnz else np.zeros(0)
     ie, ij, ic = _program(n, rmk, pmk.indices, [(2, (1.0 + rho) * mv), (1, -dt * kv2)])
     dg = 1.0 / cb[-1]
+    lr = _lowrank_data(cb, n, lowrank, dt, gamma)
     return Factor(n, bw, cb, flo, np.ascontiguousarray(fl.ravel()), bcnt,
                   np.ascontiguousarray(bl.ravel()), dg, fl[:, max(bw, 1) - 1] * dg,
-                  bl[:, 0] * dg, fe, fj, fc, h, bool(incr), float(rho), ie, ij, ic)
+                  bl[:, 0] * dg, fe, fj, fc, h, bool(incr), float(rho), ie, ij, ic, *lr)
 
 
 def _program(n, rows, cols, planes):
@@ -291,8 +337,10 @@ def _mass_key(m_w) -> float | tuple[float, ...]:
 
 
 def contact_key(fac: Factor, dt, beta, gamma, V, m_w, n_w, nb) -> tuple:
-    return (fac.n, float(dt), float(beta), float(gamma), float(V), _mass_key(m_w), int(n_w),
-            int(nb))
+    # the low-rank damping term changes the capacitance inverses: its rank and a checksum
+    nk = (fac.n, fac.rank, float(np.abs(fac.lr_H).sum())) if fac.rank else fac.n
+    return (nk, float(dt), float(beta), float(gamma), float(V), _mass_key(m_w),
+            int(n_w), int(nb))
 
 
 def prepare_contact(fac: Factor, dofs, N, Nx, Nxx, dt, beta, gamma, V, m_w) -> Contact:
@@ -311,7 +359,10 @@ def prepare_contact(fac: Factor, dofs, N, Nx, Nxx, dt, beta, gamma, V, m_w) -> C
     if implicit and used.size:
         E = np.zeros((n, used.size))
         E[used, np.arange(used.size)] = 1.0
-        Gc = np.ascontiguousarray(cho_solve_banded((fac.cb, False), E))
+        Gc = cho_solve_banded((fac.cb, False), E)
+        if fac.rank:  # S^-1 = S0^-1 - Y H Y^T (the low-rank damping term)
+            Gc -= fac.lr_Y @ (fac.lr_H @ fac.lr_Y[used].T)
+        Gc = np.ascontiguousarray(Gc)
     else:
         Gc = np.zeros((n, 1))
     mk = _count_active(dofs)
@@ -615,8 +666,9 @@ def _ev(pX, pQt, pev, Z, has_q, pq, pe, oU, oV, oA, Ws, b, pD, pAv, pAu, pRw, kb
 
 
 @njit(**_INL)
-def _lam(pev, pR2, Z, m, Ws, b, pcap, cb_, pD, pN, kb):
-    """``lambda = capinv e`` of one wheel, scattered as ``N^T lambda`` into the RHS ``R2``."""
+def _lam(pev, pR2, Z, m, Ws, b, pcap, cb_, pD, pN, kb, keep, pL, pl):
+    """``lambda = capinv e`` of one wheel, scattered as ``N^T lambda`` into the RHS ``R2``
+    (``keep``: also stored at ``pL[pl]``)."""
     l0 = Z
     l1 = Z
     j = 0
@@ -627,6 +679,8 @@ def _lam(pev, pR2, Z, m, Ws, b, pcap, cb_, pD, pN, kb):
     if j < m:
         l0 = vfma(pload(pev, j * Ws + b, Z), pgetf(pcap, cb_ + j), l0)
     lam = vadd(l0, l1)
+    if keep:
+        pstore(pL, pl, lam)
     for a in range(4):
         f = pgetf(pN, kb + a)
         if f != 0.0:
@@ -676,6 +730,160 @@ def _kin(pX, pKt, piwv, Z, oU, oV, oA, Ws, b, pD, pN, pNx, pNxx, V, kb, store, p
         pstore(pKt, pk2, z2)
     w = pload(piwv, b, Z)
     return vfma(z0, w, a0), vfma(z1, w, a1), vfma(z2, w, a2)
+
+
+# ---- the constant low-rank damping term ``C_l = U D U^T`` on the rows ``rows`` (``lro[i] =
+# rows[i] Ws``, ``Ut = U^T`` (r, k)); scratch ``LW``: the projection (r rows of ``Ws`` lanes),
+# then its product with a small matrix (r rows)
+@njit(**_INL)
+def _lr_dot(pX, Z, o, o2, c2, plro, nr, pUt, q):
+    """``sum_i Ut[q, i] (X[lro_i + o] + c2 X[lro_i + o2])`` (``c2 = 0``: the first term only)."""
+    s0 = Z
+    s1 = Z
+    base = q * nr
+    i = 0
+    while i + 2 <= nr:
+        r0 = pgeti(plro, i)
+        r1 = pgeti(plro, i + 1)
+        x0 = pload(pX, r0 + o, Z)
+        x1 = pload(pX, r1 + o, Z)
+        if c2 != 0.0:
+            x0 = vfma(pload(pX, r0 + o2, Z), c2, x0)
+            x1 = vfma(pload(pX, r1 + o2, Z), c2, x1)
+        s0 = vfma(x0, pgetf(pUt, base + i), s0)
+        s1 = vfma(x1, pgetf(pUt, base + i + 1), s1)
+        i += 2
+    if i < nr:
+        r0 = pgeti(plro, i)
+        x0 = pload(pX, r0 + o, Z)
+        if c2 != 0.0:
+            x0 = vfma(pload(pX, r0 + o2, Z), c2, x0)
+        s0 = vfma(x0, pgetf(pUt, base + i), s0)
+    return vadd(s0, s1)
+
+
+@njit(**_INL)
+def _lr_mat(pW, Z, r, pA, b, Ws):
+    """``LW[r + q] = sum_p A[q, p] LW[p]`` (lanes ``b ..``)."""
+    for q in range(r):
+        s = Z
+        for p_ in range(r):
+            s = vfma(pload(pW, p_ * Ws + b, Z), pgetf(pA, q * r + p_), s)
+        pstore(pW, (r + q) * Ws + b, s)
+
+
+@njit(**_INL)
+def _lr_project1(pX, pW, Z, o, o2, c2, plro, nr, pUt, r, pA, b, Ws):
+    for q in range(r):
+        pstore(pW, q * Ws + b, _lr_dot(pX, Z, o + b, o2 + b, c2, plro, nr, pUt, q))
+    _lr_mat(pW, Z, r, pA, b, Ws)
+
+
+@njit(cache=True, nogil=True)
+def _lr_project(pX, pW, o, o2, c2, plro, nr, pUt, r, pA, Ws, w):
+    """``LW[r:] = A U^T (X[o + rows] + c2 X[o2 + rows])`` on the first ``w`` lanes."""
+    b = 0
+    Z32 = vsplat32(0.0)
+    while b + 32 <= w:
+        _lr_project1(pX, pW, Z32, o, o2, c2, plro, nr, pUt, r, pA, b, Ws)
+        b += 32
+    if b + 16 <= w:
+        _lr_project1(pX, pW, vsplat16(0.0), o, o2, c2, plro, nr, pUt, r, pA, b, Ws)
+        b += 16
+    if b + 8 <= w:
+        _lr_project1(pX, pW, vsplat8(0.0), o, o2, c2, plro, nr, pUt, r, pA, b, Ws)
+        b += 8
+    if b < w:
+        _lr_project1(pX, pW, vsplat4(0.0), o, o2, c2, plro, nr, pUt, r, pA, b, Ws)
+
+
+@njit(**_INL)
+def _lr_history1(pRb, pW, Z, plro, nr, pUt, r, b, Ws):
+    for i in range(nr):
+        o = pgeti(plro, i) + b
+        s = pload(pRb, o, Z)
+        for q in range(r):
+            s = vfma(pload(pW, (r + q) * Ws + b, Z), -pgetf(pUt, q * nr + i), s)
+        pstore(pRb, o, s)
+
+
+@njit(cache=True, nogil=True)
+def _lr_history(pRb, pW, plro, nr, pUt, r, Ws, w):
+    """``Rb[rows] -= U LW[r:]``: the term ``-C_l v~`` of the right-hand side."""
+    b = 0
+    while b + 32 <= w:
+        _lr_history1(pRb, pW, vsplat32(0.0), plro, nr, pUt, r, b, Ws)
+        b += 32
+    if b + 16 <= w:
+        _lr_history1(pRb, pW, vsplat16(0.0), plro, nr, pUt, r, b, Ws)
+        b += 16
+    if b + 8 <= w:
+        _lr_history1(pRb, pW, vsplat8(0.0), plro, nr, pUt, r, b, Ws)
+        b += 8
+    if b < w:
+        _lr_history1(pRb, pW, vsplat4(0.0), plro, nr, pUt, r, b, Ws)
+
+
+@njit(**_INL)
+def _lr_sub(pX, Z, pa, pY, yo, r, pW, b, Ws):
+    """``x = X[pa] - sum_q Y[yo + q] LW[r + q]``, stored at ``pa`` and returned."""
+    x = pload(pX, pa, Z)
+    for q in range(r):
+        x = vfma(pload(pW, (r + q) * Ws + b, Z), -pgetf(pY, yo + q), x)
+    pstore(pX, pa, x)
+    return x
+
+
+@njit(cache=True, nogil=True)
+def _lr_correct(pX, pW, o, pY, r, n, Ws, w):
+    """``X[o + j] -= Y[j] LW[r:]`` for every row ``j`` (``S0^-1 r`` -> ``S^-1 r``)."""
+    for j in range(n):
+        pa = o + j * Ws
+        b = 0
+        while b + 32 <= w:
+            _lr_sub(pX, vsplat32(0.0), pa + b, pY, j * r, r, pW, b, Ws)
+            b += 32
+        if b + 16 <= w:
+            _lr_sub(pX, vsplat16(0.0), pa + b, pY, j * r, r, pW, b, Ws)
+            b += 16
+        if b + 8 <= w:
+            _lr_sub(pX, vsplat8(0.0), pa + b, pY, j * r, r, pW, b, Ws)
+            b += 8
+        if b < w:
+            _lr_sub(pX, vsplat4(0.0), pa + b, pY, j * r, r, pW, b, Ws)
+
+
+@njit(**_INL)
+def _lr_contact1(pL, pW, Z, m, kb0, pD, pN, pY, r, pH, b, Ws):
+    for q in range(r):
+        s = Z
+        for i in range(m):
+            lam = pload(pL, i * Ws + b, Z)
+            kb = kb0 + 4 * i
+            for a in range(4):
+                f = pgetf(pN, kb + a)
+                if f != 0.0:
+                    s = vfma(lam, f * pgetf(pY, pgeti(pD, kb + a) * r + q), s)
+        pstore(pW, q * Ws + b, s)
+    _lr_mat(pW, Z, r, pH, b, Ws)
+
+
+@njit(cache=True, nogil=True)
+def _lr_contact(pL, pW, m, kb0, pD, pN, pY, r, pH, Ws, w):
+    """``LW[r:] = H U^T S0^-1 N^T lambda = H sum_j (N_j Y)^T lambda_j`` of the contact forces
+    ``lambda`` (``pL``: one row of lanes per wheel; entries from ``kb0``, 4 per wheel)."""
+    b = 0
+    while b + 32 <= w:
+        _lr_contact1(pL, pW, vsplat32(0.0), m, kb0, pD, pN, pY, r, pH, b, Ws)
+        b += 32
+    if b + 16 <= w:
+        _lr_contact1(pL, pW, vsplat16(0.0), m, kb0, pD, pN, pY, r, pH, b, Ws)
+        b += 16
+    if b + 8 <= w:
+        _lr_contact1(pL, pW, vsplat8(0.0), m, kb0, pD, pN, pY, r, pH, b, Ws)
+        b += 8
+    if b < w:
+        _lr_contact1(pL, pW, vsplat4(0.0), m, kb0, pD, pN, pY, r, pH, b, Ws)
 
 
 @njit(**_INL)
@@ -757,13 +965,13 @@ def _put_kin(pKt, act, colo, kslot, n_w, S, nrec, j, kk, Ws, pK, k32):
 
 @njit(cache=True, nogil=True)
 def run_block(cols, starts, nb, Ws, T, scheme, program, forcing, points, loads, probes, kin,
-              icwt):
+              icwt, lowrank):
     """Integrate the columns ``cols`` (sorted by ``starts``) of one block over the b-grid.
 
     ``Ws`` lanes per row of the state, ``T`` steps per data tile; the other arguments are the
     tuples :class:`Scheme` (``dt, beta, gamma, V, thr``), :class:`Program` (the factor's row
     programs, see :class:`Factor`), :class:`Forcing`, :class:`Points`, :class:`Loads`,
-    :class:`Probes`, :class:`Kinematics` and :class:`Icwt`, whose fields are:
+    :class:`Probes`, :class:`Kinematics`, :class:`Icwt` and :class:`LowRank`, whose fields are:
 
     ``F64``/``F32``: float view (m, S, 2 nb) of the forcing at the DOFs listed by ``frow``
     (``frow[dof]``: first forcing row of that DOF or -1, ``fnext[q]``: next row of the same DOF);
@@ -788,6 +996,10 @@ def run_block(cols, starts, nb, Ws, T, scheme, program, forcing, points, loads, 
     rec0, pptr, pidx, pw, out_p = probes
     kslot, K64, K32, k32, kin_icwt, out_ki = kin
     iw, idofs, out_i = icwt
+    r_lr, lr_rows, lr_Ut, lr_D, lr_Y, lr_H = lowrank
+    lr = r_lr > 0
+    nr = lr_rows.size
+    lr_hist = lr and not incr  # the standard form carries -C_l v~ (the incremental form no C)
     L = cols.size
     if L == 0 or starts[0] >= nb:
         return -1, -1
@@ -807,7 +1019,12 @@ def run_block(cols, starts, nb, Ws, T, scheme, program, forcing, points, loads, 
     mx = wid.shape[1]
     X = np.zeros((4 if incr else 3) * n * Ws + 16)
     R2 = np.zeros(n * Ws + 16 if implicit else 16)
-    Rb = np.zeros(n * Ws + 16 if (has_q and not implicit) else 16)
+    Rb = np.zeros(n * Ws + 16 if ((has_q and not implicit) or lr_hist) else 16)
+    LW = np.zeros(2 * r_lr * Ws + 16)
+    Lam = np.zeros(mx * Ws + 16 if (implicit and lr) else 16)
+    lro = np.empty(max(1, nr), dtype=np.int64)
+    for i in range(nr):
+        lro[i] = lr_rows[i] * Ws
     touched = np.zeros(n, dtype=np.uint8)
     ev = np.zeros(mx * Ws + 16 if implicit else 16)
     Ft = np.zeros(max(1, m_in) * (T + 1) * Ws + 16)  # steps k0 - 1 .. k1 - 1
@@ -836,6 +1053,13 @@ def run_block(cols, starts, nb, Ws, T, scheme, program, forcing, points, loads, 
     pR2 = R2.ctypes.data
     pRb = Rb.ctypes.data
     pev = ev.ctypes.data
+    pW = LW.ctypes.data
+    pL = Lam.ctypes.data
+    plro = lro.ctypes.data
+    pUt = lr_Ut.ctypes.data
+    pDl = lr_D.ctypes.data
+    pY = lr_Y.ctypes.data
+    pH = lr_H.ctypes.data
     pFt = Ft.ctypes.data
     pQt = Qt.ctypes.data
     pPt = Pt.ctypes.data
@@ -932,6 +1156,11 @@ def run_block(cols, starts, nb, Ws, T, scheme, program, forcing, points, loads, 
                     for a in range(4):
                         if N[k - 1, i, a] != 0.0:
                             touched[D[k - 1, i, a]] = 1
+            if lr_hist:  # r -= C_l v~ = U D U^T (v + (1 - gamma) dt a) on the rows (old state)
+                _lr_project(pX, pW, oV, oA, c_v, plro, nr, pUt, r_lr, pDl, Ws, w)
+                _lr_history(pRb, pW, plro, nr, pUt, r_lr, Ws, w)
+                for i in range(nr):
+                    touched[lr_rows[i]] = 1
             # ---- forward sweep: predictor (row i + h), r = f - C v~ - K u~, U^T y = r
             #      (incremental form: u += dt v, r = df + (1 + rho) M a - dt K v)
             for i in range(-hh, n):
@@ -1009,6 +1238,7 @@ def run_block(cols, starts, nb, Ws, T, scheme, program, forcing, points, loads, 
             big4 = Z4
             chk4 = Z4
             wood = implicit and m > 0
+            defer = wood or lr  # the corrector follows a Woodbury step
             for j in range(n - 1, -1, -1):
                 cnt = uget(bcnt, j)
                 blj = j * bw
@@ -1019,7 +1249,7 @@ def run_block(cols, starts, nb, Ws, T, scheme, program, forcing, points, loads, 
                 pu = oU + j * Ws
                 pv = oV + j * Ws
                 ic = uget(icslot, j)
-                icw = ic >= 0 and not wood
+                icw = ic >= 0 and not defer
                 su32, sv32, sa32 = Z32, Z32, Z32
                 su16, sv16, sa16 = Z16, Z16, Z16
                 su8, sv8, sa8 = Z8, Z8, Z8
@@ -1027,28 +1257,28 @@ def run_block(cols, starts, nb, Ws, T, scheme, program, forcing, points, loads, 
                 b = 0
                 while b + 32 <= w:
                     x32 = _backward(pX, Z32, cnt, pa + b, Ws, pbl, blj, d, c1)
-                    if not wood:
+                    if not defer:
                         big32, chk32, su32, sv32, sa32 = _finish(
                             pX, x32, Z32, pu + b, pv + b, pA + b, incr, rho, bu, bv, big32, chk32,
                             icw, piwv, b, su32, sv32, sa32)
                     b += 32
                 if b + 16 <= w:
                     x16 = _backward(pX, Z16, cnt, pa + b, Ws, pbl, blj, d, c1)
-                    if not wood:
+                    if not defer:
                         big16, chk16, su16, sv16, sa16 = _finish(
                             pX, x16, Z16, pu + b, pv + b, pA + b, incr, rho, bu, bv, big16, chk16,
                             icw, piwv, b, su16, sv16, sa16)
                     b += 16
                 if b + 8 <= w:
                     x8 = _backward(pX, Z8, cnt, pa + b, Ws, pbl, blj, d, c1)
-                    if not wood:
+                    if not defer:
                         big8, chk8, su8, sv8, sa8 = _finish(
                             pX, x8, Z8, pu + b, pv + b, pA + b, incr, rho, bu, bv, big8, chk8,
                             icw, piwv, b, su8, sv8, sa8)
                     b += 8
                 if b < w:
                     x4 = _backward(pX, Z4, cnt, pa + b, Ws, pbl, blj, d, c1)
-                    if not wood:
+                    if not defer:
                         big4, chk4, su4, sv4, sa4 = _finish(
                             pX, x4, Z4, pu + b, pv + b, pA + b, incr, rho, bu, bv, big4, chk4,
                             icw, piwv, b, su4, sv4, sa4)
@@ -1057,6 +1287,54 @@ def run_block(cols, starts, nb, Ws, T, scheme, program, forcing, points, loads, 
                     It[pi_] = _lanesum(su32, su16, su8, su4)
                     It[pi_ + nI] = _lanesum(sv32, sv16, sv8, sv4)
                     It[pi_ + 2 * nI] = _lanesum(sa32, sa16, sa8, sa4)
+            if wood and lr:  # y0 = S^-1 r: the low-rank Woodbury step on S0^-1 r
+                _lr_project(pX, pW, oA, 0, 0.0, plro, nr, pUt, r_lr, pH, Ws, w)
+                _lr_correct(pX, pW, oA, pY, r_lr, n, Ws, w)
+            elif lr:
+                # ---- low-rank Woodbury step x = y - Y H U^T y, then the corrector and the
+                #      streamed ICWT of the row
+                _lr_project(pX, pW, oY, 0, 0.0, plro, nr, pUt, r_lr, pH, Ws, w)
+                for j in range(n):
+                    pa = oY + j * Ws
+                    pA = oA + j * Ws
+                    pu = oU + j * Ws
+                    pv = oV + j * Ws
+                    yo = j * r_lr
+                    ic = uget(icslot, j)
+                    icw = ic >= 0
+                    su32, sv32, sa32 = Z32, Z32, Z32
+                    su16, sv16, sa16 = Z16, Z16, Z16
+                    su8, sv8, sa8 = Z8, Z8, Z8
+                    su4, sv4, sa4 = Z4, Z4, Z4
+                    b = 0
+                    while b + 32 <= w:
+                        x32 = _lr_sub(pX, Z32, pa + b, pY, yo, r_lr, pW, b, Ws)
+                        big32, chk32, su32, sv32, sa32 = _finish(
+                            pX, x32, Z32, pu + b, pv + b, pA + b, incr, rho, bu, bv, big32, chk32,
+                            icw, piwv, b, su32, sv32, sa32)
+                        b += 32
+                    if b + 16 <= w:
+                        x16 = _lr_sub(pX, Z16, pa + b, pY, yo, r_lr, pW, b, Ws)
+                        big16, chk16, su16, sv16, sa16 = _finish(
+                            pX, x16, Z16, pu + b, pv + b, pA + b, incr, rho, bu, bv, big16, chk16,
+                            icw, piwv, b, su16, sv16, sa16)
+                        b += 16
+                    if b + 8 <= w:
+                        x8 = _lr_sub(pX, Z8, pa + b, pY, yo, r_lr, pW, b, Ws)
+                        big8, chk8, su8, sv8, sa8 = _finish(
+                            pX, x8, Z8, pu + b, pv + b, pA + b, incr, rho, bu, bv, big8, chk8,
+                            icw, piwv, b, su8, sv8, sa8)
+                        b += 8
+                    if b < w:
+                        x4 = _lr_sub(pX, Z4, pa + b, pY, yo, r_lr, pW, b, Ws)
+                        big4, chk4, su4, sv4, sa4 = _finish(
+                            pX, x4, Z4, pu + b, pv + b, pA + b, incr, rho, bu, bv, big4, chk4,
+                            icw, piwv, b, su4, sv4, sa4)
+                    if icw:
+                        pi_ = t * 3 * nI + ic
+                        It[pi_] = _lanesum(su32, su16, su8, su4)
+                        It[pi_ + nI] = _lanesum(sv32, sv16, sv8, sv4)
+                        It[pi_ + 2 * nI] = _lanesum(sa32, sa16, sa8, sa4)
             if wood:
                 # ---- Woodbury: e = Q - Av v~ - Au u~ - R y0, lambda = capinv e,
                 #      a = y0 + S0^-1 N^T lambda
@@ -1083,18 +1361,21 @@ def run_block(cols, starts, nb, Ws, T, scheme, program, forcing, points, loads, 
                 for i in range(m):
                     kb = (k * mx + i) * 4
                     cb_ = (k * mx + i) * mx
+                    pe = i * Ws
                     b = 0
                     while b + 32 <= w:
-                        _lam(pev, pR2, Z32, m, Ws, b, pcap, cb_, pD, pN, kb)
+                        _lam(pev, pR2, Z32, m, Ws, b, pcap, cb_, pD, pN, kb, lr, pL, pe + b)
                         b += 32
                     while b + 16 <= w:
-                        _lam(pev, pR2, Z16, m, Ws, b, pcap, cb_, pD, pN, kb)
+                        _lam(pev, pR2, Z16, m, Ws, b, pcap, cb_, pD, pN, kb, lr, pL, pe + b)
                         b += 16
                     if b + 8 <= w:
-                        _lam(pev, pR2, Z8, m, Ws, b, pcap, cb_, pD, pN, kb)
+                        _lam(pev, pR2, Z8, m, Ws, b, pcap, cb_, pD, pN, kb, lr, pL, pe + b)
                         b += 8
                     if b < w:
-                        _lam(pev, pR2, Z4, m, Ws, b, pcap, cb_, pD, pN, kb)
+                        _lam(pev, pR2, Z4, m, Ws, b, pcap, cb_, pD, pN, kb, lr, pL, pe + b)
+                if lr:  # U^T S0^-1 N^T lambda, for the low-rank step on the correction
+                    _lr_contact(pL, pW, m, k * mx * 4, pD, pN, pY, r_lr, pH, Ws, w)
                 for i in range(dmin[k], n):
                     lo = uget(flo, i)
                     pf = (i - bw) * Ws
@@ -1133,24 +1414,32 @@ def run_block(cols, starts, nb, Ws, T, scheme, program, forcing, points, loads, 
                     b = 0
                     while b + 32 <= w:
                         x32 = _backward2(pX, pR2, Z32, cnt, pj + b, Ws, pbl, blj, d, c1, pa + b)
+                        if lr:
+                            x32 = _lr_sub(pX, Z32, pa + b, pY, j * r_lr, r_lr, pW, b, Ws)
                         big32, chk32, su32, sv32, sa32 = _finish(
                             pX, x32, Z32, pu + b, pv + b, pA + b, incr, rho, bu, bv, big32, chk32,
                             icw, piwv, b, su32, sv32, sa32)
                         b += 32
                     if b + 16 <= w:
                         x16 = _backward2(pX, pR2, Z16, cnt, pj + b, Ws, pbl, blj, d, c1, pa + b)
+                        if lr:
+                            x16 = _lr_sub(pX, Z16, pa + b, pY, j * r_lr, r_lr, pW, b, Ws)
                         big16, chk16, su16, sv16, sa16 = _finish(
                             pX, x16, Z16, pu + b, pv + b, pA + b, incr, rho, bu, bv, big16, chk16,
                             icw, piwv, b, su16, sv16, sa16)
                         b += 16
                     if b + 8 <= w:
                         x8 = _backward2(pX, pR2, Z8, cnt, pj + b, Ws, pbl, blj, d, c1, pa + b)
+                        if lr:
+                            x8 = _lr_sub(pX, Z8, pa + b, pY, j * r_lr, r_lr, pW, b, Ws)
                         big8, chk8, su8, sv8, sa8 = _finish(
                             pX, x8, Z8, pu + b, pv + b, pA + b, incr, rho, bu, bv, big8, chk8,
                             icw, piwv, b, su8, sv8, sa8)
                         b += 8
                     if b < w:
                         x4 = _backward2(pX, pR2, Z4, cnt, pj + b, Ws, pbl, blj, d, c1, pa + b)
+                        if lr:
+                            x4 = _lr_sub(pX, Z4, pa + b, pY, j * r_lr, r_lr, pW, b, Ws)
                         big4, chk4, su4, sv4, sa4 = _finish(
                             pX, x4, Z4, pu + b, pv + b, pA + b, incr, rho, bu, bv, big4, chk4,
                             icw, piwv, b, su4, sv4, sa4)
@@ -1287,6 +1576,17 @@ class Program(NamedTuple):
     ie: NDArray
     ij: NDArray
     icf: NDArray
+
+
+class LowRank(NamedTuple):
+    """The constant low-rank damping term (:class:`Factor`'s ``lr_*``; ``r = 0``: none)."""
+
+    r: int
+    rows: NDArray
+    Ut: NDArray
+    D: NDArray
+    Y: NDArray
+    H: NDArray
 
 
 class Forcing(NamedTuple):
@@ -1452,6 +1752,7 @@ def run_columns(fac: Factor, dt: float, beta: float, gamma: float, *, S: int, nb
     forc = Forcing(frow, fnext, F64, F32, f32)
     points = Points(bool(implicit), int(n_w), mk, wid, D, N, Nx, Nxx, R, Av, Au, cap, dmin)
     loads = Loads(has_q, Q64, Q32, q32)
+    lowrank = LowRank(fac.rank, fac.lr_rows, fac.lr_Ut, fac.lr_D, fac.lr_Y, fac.lr_H)
     out_p64 = out_p.view(np.float64)
 
     def run(ib: int):
@@ -1460,7 +1761,7 @@ def run_columns(fac: Factor, dt: float, beta: float, gamma: float, *, S: int, nb
         return run_block(cols, np.ascontiguousarray(start[cols]), nb, Ws, TILE, scheme, program,
                          forc, points, loads, Probes(record_from, pptr, pidx, pw, out_p64),
                          Kinematics(kslot, K64, K32, k32, kin_icwt, kpart[ib]),
-                         Icwt(iw, idofs, ipart[ib]))
+                         Icwt(iw, idofs, ipart[ib]), lowrank)
 
     if len(blocks) == 1:
         res = [run(0)]

@@ -9,7 +9,9 @@ provided the integration starts (from rest) where ``W[F]`` is negligible -- the 
 :mod:`ttb.solvers.wdomain.padding`.
 
 The scales are the columns of one complex right-hand side; one banded Cholesky factor of
-``S0 = M + gamma dt C + beta dt^2 K`` serves all of them, and the columns are integrated in
+``S0 = M + gamma dt C + beta dt^2 K`` serves all of them (a constant low-rank damping term
+``U D U^T``, the deck's modal damping, rides on it by the Woodbury identity: the system stays
+LTI, so the identity above holds with it), and the columns are integrated in
 parallel by a compiled loop that keeps only the requested outputs (probes, the rail under the
 wheels, a streamed inverse transform), never the (DOF x scale x b) state.
 
@@ -286,7 +288,7 @@ def integrate(M, C, K, dt: float, beta: float = 0.25, gamma: float = 0.5, *,
               record_from: int = 0, V: float = 0.0, n_columns: int | None = None,
               columns_per_group: int = 8, workers: int | None = None,
               kin_components=(0, 1, 2), kin_dtype=np.complex128,
-              kin_icwt: bool = False) -> dict:
+              kin_icwt: bool = False, damping_lowrank=None) -> dict:
     """Newmark along b of ``M U'' + C U' + K U = W[F]`` for S complex columns, from rest.
 
     The compiled engine is :mod:`ttb.solvers.wdomain._kernel` (shared with
@@ -327,6 +329,13 @@ def integrate(M, C, K, dt: float, beta: float = 0.25, gamma: float = 0.5, *,
         ``kin`` and its dtype (complex128 or complex64); ``kin_icwt=True`` adds
         ``out["kin_icwt"]`` float (3, n_w, nb - record_from), the streamed ``Re sum_s w_s`` of
         the three kinematic components per point (needs ``point`` and ``icwt_weights``).
+    damping_lowrank : (rows (k,), U (k, r), D (r, r)), optional
+        A constant low-rank term ``U D U^T`` on the DOFs ``rows`` that completes the damping
+        ``C`` (the deck's modal damping): the integrated system is ``M U'' + (C + C_l) U' +
+        K U = W[F]``. It stays out of the banded factor; every step carries it exactly by the
+        Woodbury identity (``S^-1 = S0^-1 - Y H Y^T``, ``Y = S0^-1 U``, ``H = E (I + U^T Y
+        E)^-1``, ``E = gamma dt D``) and, in the standard form of the step, the history term
+        ``-C_l v~``.
 
     Returns
     -------
@@ -397,7 +406,7 @@ def integrate(M, C, K, dt: float, beta: float = 0.25, gamma: float = 0.5, *,
         raise ValueError("kin_icwt=True needs icwt_weights")
     if workers is not None and int(workers) < 1:
         raise ValueError(f"workers={workers!r} must be >= 1")
-    fac = kern.factor(M, C, K, dt, beta, gamma)
+    fac = kern.factor(M, C, K, dt, beta, gamma, damping_lowrank)
     ct = None
     if point is not None and (point_forces is not None or kinematics or kin_icwt):
         ct = kern.prepare_contact(fac, p_dofs, p_N, p_Nx, p_Nxx, dt, beta, gamma, V, 0.0)

@@ -23,11 +23,14 @@ a rank-``m`` term (``m`` wheels on the rail), solved by the Woodbury identity:
 
     y0 = S0^-1 r,   (I + R S0^-1 N^T) lambda = b - R y0,   a = y0 + S0^-1 N^T lambda,
 
-``lambda_j = Q_j - m_w z_j''`` being the contact forces. The capacitance matrix depends on the
-step only, never on the column: it is formed and inverted once per step, before the time loop,
-and applied to all columns (:func:`ttb.solvers.wdomain._kernel.prepare_contact`, parallel over the
-steps; returned as ``out["contact"]`` so that a later call with the same ``point`` can skip it,
-and ``out["contact"].tail(nb)`` serves a b-grid that is a suffix of this one, e.g. a block with a
+``lambda_j = Q_j - m_w z_j''`` being the contact forces. A constant low-rank damping term ``U D
+U^T`` (``damping_lowrank``) is carried the same way (``S0^-1`` above then stands for ``(S0 +
+gamma dt U D U^T)^-1``, a second Woodbury step with the precomputed ``Y = S0^-1 U``). The
+capacitance matrix depends on the step only, never on the column: it is formed and inverted once
+per step, before the time loop, and applied to all columns
+(:func:`ttb.solvers.wdomain._kernel.prepare_contact`, parallel over the steps; returned as
+``out["contact"]`` so that a later call with the same ``point`` can skip it, and
+``out["contact"].tail(nb)`` serves a b-grid that is a suffix of this one, e.g. a block with a
 shorter lead-in). The correction ``S0^-1 N^T lambda`` is a second banded solve whose forward
 sweep starts at the first contact DOF.
 
@@ -152,6 +155,7 @@ def integrate_moving_mass(
     kin_dtype: Any = np.complex128,
     kin_icwt: bool = False,
     contact: Any = None,
+    damping_lowrank: tuple[ArrayLike, ArrayLike, ArrayLike] | None = None,
 ) -> dict[str, Any]:
     """Newmark along ``b`` of ``S`` wavelet-domain columns with a moving added mass.
 
@@ -223,6 +227,10 @@ def integrate_moving_mass(
         ``point``, ``m_w`` and ``V``, or its ``.tail(nb)`` (the same b-grid without its first
         steps): the per-step contact data (active wheels, Woodbury rows, capacitance inverses)
         are then not recomputed. Only the scalars and sizes are checked, not ``point`` itself.
+    damping_lowrank : (rows (k,), U (k, r), D (r, r)), optional
+        A constant low-rank term ``U D U^T`` on the DOFs ``rows`` added to ``C`` (the deck's
+        modal damping), carried exactly as in :func:`ttb.solvers.wdomain.along_b.integrate`;
+        the capacitance matrices of the moving mass are then those of the full ``S``.
 
     Returns
     -------
@@ -362,7 +370,7 @@ def integrate_moving_mass(
     if abs(S0 - S0.T).max() > 1e-12 * max(abs(S0).max(), 1e-300):
         raise ValueError("M + gamma dt C + beta dt^2 K must be symmetric")
     try:
-        fac = kern.factor(Mc, Cc, Kc, dt, beta, gamma)
+        fac = kern.factor(Mc, Cc, Kc, dt, beta, gamma, damping_lowrank)
     except np.linalg.LinAlgError:
         raise ValueError("M + gamma dt C + beta dt^2 K must be positive definite") from None
 

@@ -192,7 +192,9 @@ class _Setup:
     -1 off the rail); ``col_of[dof]``: row of a rail DOF in the time-domain rail arrays;
     ``ic_track`` the track DOFs of the streamed inverse transform, ``ic_col[dof]`` their row;
     ``t_forced`` the train DOFs the wheels drive, ``Tf`` those rows of ``T``; ``u_static`` the
-    train's quasi-static start on the irregularity under its wheels at ``t = 0``.
+    train's quasi-static start on the irregularity under its wheels at ``t = 0``; ``lowrank``
+    the constant low-rank damping term ``(rows, U, D)`` of the track-bridge (``damping=
+    "modal"``) or None, carried by the along-b integration of the track-bridge.
     """
 
     prob: Any
@@ -217,6 +219,7 @@ class _Setup:
     train_probes: dict[str, tuple[NDArray, NDArray]]
     track_probes: dict[str, tuple[NDArray, NDArray]]
     u_static: NDArray
+    lowrank: tuple[NDArray, NDArray, NDArray] | None
 
     @property
     def nt(self) -> int:
@@ -306,7 +309,8 @@ def _setup(prob, model, opts: CwtOptions, keep: tuple[str, ...],
                   ic_track=ic_track, ic_col=ic_col, T=T,
                   train=tuple(sp.csr_matrix(A) for A in (prob.Mt, prob.Ct, prob.Kt)),
                   t_forced=t_forced, Tf=T[t_forced], train_probes=train_probes,
-                  track_probes=track_probes, u_static=prob.initial_state()[n_tb:])
+                  track_probes=track_probes, u_static=prob.initial_state()[n_tb:],
+                  lowrank=damping_lowrank(prob))
 
 
 def _anderson_depth(opts: CwtOptions) -> int:
@@ -370,7 +374,7 @@ def _exact_track(s: _Setup, F_rail: NDArray, sc_store: dict) -> NDArray:
         res = integrate(prob.M, prob.C, prob.K, prob.dt, prob.beta, prob.gamma,
                         forcing_dofs=s.rail_dofs, forcing=Wf, probes=s.track_probes,
                         start=start, record_from=L_b, icwt_weights=s.bank.weights[cols],
-                        icwt_dofs=s.ic_track)
+                        icwt_dofs=s.ic_track, damping_lowrank=s.lowrank)
         del Wf
         ic_out += res["icwt"][:, :, L_b:]
         for k in s.keep:
@@ -559,12 +563,16 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
     ``record_deck`` also recovers the deck DOFs ``prob.bridge_dofs`` in time (``out["u"]`` etc.
     then cover them, for the deck probes at any ``x``).
 
+    The deck's damping may be any of ``Model.damping``: the modal term (``damping="modal"``,
+    constant and low-rank on the banded ``C``) is carried exactly by the along-b integration
+    of the track-bridge (Woodbury on its banded factor), so the system stays LTI and the
+    exact coupling's fixed point is still the monolithic answer with the same damping.
+
     Raises
     ------
     ValueError
-        The crossing has no train dynamics, its bridge has modal damping (a low-rank term
-        the banded along-b integration does not carry), a wheel loads the rail at ``t = 0`` or
-        none reaches it.
+        The crossing has no train dynamics, a wheel loads the rail at ``t = 0`` or none
+        reaches it.
     ConvergenceError
         The iteration diverges or does not meet the criterion in ``max_iter`` iterates.
     """
@@ -573,13 +581,6 @@ def solve_cwt(prob, model, opts: CwtOptions, progress: Callable[[float], None] |
         raise ValueError("method='cwt' solves the train-track interaction: the crossing needs a "
                          "train with dynamics (Mt, Ct, Kt, T); moving forces alone need no "
                          "iteration")
-    if damping_lowrank(prob) is not None:
-        desc = getattr(prob, "description", None)
-        value = getattr(desc, "damping", "modal")
-        raise ValueError(f"method='cwt' integrates the track-bridge along b with its banded "
-                         f"damping matrix: Model.damping={value!r} (a low-rank modal term on "
-                         f"it) is not available there; use Model.damping='rayleigh' or "
-                         f"'stiffness', or method='monolithic' or 'iteration'")
     t_start = time.perf_counter()
     s = _setup(prob, model, opts, keep, record_deck)
     if s.coupling == "exact":

@@ -173,7 +173,7 @@ def _track_paper(s: Any, point, Q, start, L_b, w_b, forcing=None, forcing_dofs=N
         kw["point_forces"] = Q
     common = dict(point=point, probes=s.track_probes, kinematics=True, start=start,
                   record_from=L_b, icwt_weights=w_b, icwt_dofs=s.ic_track, V=prob.speed,
-                  n_columns=start.size)
+                  n_columns=start.size, damping_lowrank=s.lowrank)
     if s.implicit:
         if contact is not None:
             kw["contact"] = contact.tail(point[0].shape[1])
