@@ -16,7 +16,7 @@ import pytest
 import ttb
 from ttb.crossing import build_crossing
 from ttb.simulate import simulate_batch
-from ttb.solvers.batch import probe_history, run_batch, series_from_histories
+from ttb.solvers.batch import BLOCK, probe_history, run_batch, series_from_histories
 
 P = ttb.as_published_parameters()
 
@@ -53,12 +53,20 @@ def test_realisations_differ(batch):
 
 
 def test_substeps_and_blocks_of_any_size():
-    # 9 seeds: one full block of 8 and a padded one; substeps sample the output grid
-    seeds = list(range(9))
+    # one full block and a padded one; substeps sample the output grid
+    seeds = list(range(BLOCK + 1))
     rs = simulate_batch(P, 350.0, seeds=seeds, t_end=2.5, substeps=2)
-    for s in (0, 8):
+    for s in (0, BLOCK - 1, BLOCK):
         ref = ttb.simulate(P, 350.0, seed=s, t_end=2.5, substeps=2)
         _assert_same(rs[s], ref, ("bridge_midspan_acc", "car1_acc", "wheel_rail_force"))
+    # the blocks integrated by one thread or side by side: the same arithmetic
+    one = simulate_batch(P, 350.0, seeds=seeds, t_end=2.5, substeps=2, threads=1)
+    for name in ("bridge_midspan_acc", "car1_acc", "wheel_rail_force", "rail_mid_acc"):
+        for s in (0, BLOCK):
+            assert np.array_equal(one[s][name], rs[s][name]), name
+    assert np.array_equal(one[BLOCK].vehicle_acc(0), rs[BLOCK].vehicle_acc(0))
+    with pytest.raises(ValueError, match="threads=0"):
+        simulate_batch(P, 350.0, seeds=[0], threads=0)
 
 
 def _general_model(track: bool) -> ttb.Model:

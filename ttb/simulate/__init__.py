@@ -247,6 +247,7 @@ def simulate_batch(
     speed_kmh: float = 350.0,
     seeds: Sequence[int] = (0,),
     progress: bool | Callable[[float], None] | None = None,
+    threads: int | None = None,
     **options: Any,
 ) -> list[Result]:
     """Monolithic interaction crossings for several irregularity seeds in one time loop.
@@ -265,6 +266,10 @@ def simulate_batch(
         As :func:`simulate` (``method="monolithic"``, ``loads="interaction"``, irregularity on).
     seeds : sequence of int
         One realisation per seed.
+    threads : int, optional
+        Threads that integrate the blocks of :data:`ttb.solvers.batch.BLOCK` realisations side
+        by side (default: one per usable core; give 1 inside a pool of worker processes that
+        already fill the cores). The results do not depend on it.
 
     Returns
     -------
@@ -272,6 +277,8 @@ def simulate_batch(
     accelerations), not the deck's state histories.
     """
     seeds = [check_int("seeds[]", s, 0, 2**32 - 1) for s in _as_list("seeds", seeds)]
+    if threads is not None:
+        threads = check_int("threads", threads, 1, 1024)
     o = resolve_options("monolithic", "interaction", speed_kmh, True, seeds[0], **options)
     if o.run.store != "signals":
         raise ValueError(f"store={o.run.store!r}: simulate_batch keeps signals only")
@@ -296,16 +303,19 @@ def simulate_batch(
     bodies = np.asarray([] if prob.body_dofs is None else prob.body_dofs, dtype=np.int64)
     tdofs = np.unique(np.concatenate([[first], bodies[bodies >= 0]])).astype(np.int64)
     out = run_batch(prob, loads, rows, z0, train_dofs=tdofs,
-                    at_rest_start=setup["at_rest_start"], progress=prog)
+                    at_rest_start=setup["at_rest_start"], progress=prog, threads=threads)
     t3 = time.perf_counter()
     sig = _batch_signals(prob, out, setup["track"], first)
     F = out["forces"]
     W0 = float(np.max(np.abs(prob.W)))
-    suspect = not np.all(np.abs(out["force_blocks"]) <= FORCE_LIMIT * W0)  # NaN: suspect
+    fb = out["forces"]
+    lim = FORCE_LIMIT * W0
+    suspect = not (fb.max() <= lim and fb.min() >= -lim)  # NaN: suspect (no |F| copy)
     wall = time.perf_counter() - t0
     phases: dict[str, float] = {}  # wall time (s) of each phase, filled at the end
     n_sub = setup["substeps"]
     t = prob.t[::n_sub].copy()
+    vehicle_acc = _vehicle_acc(prob, out)
     results = []
     for s, seed in enumerate(seeds):
         info = _info(o, prob, setup["dt"], n_sub, setup["courant"], **setup["extra"],
@@ -316,7 +326,7 @@ def simulate_batch(
         if suspect:
             check_forces(F[s], prob.W, prob.t, o.speed_kmh, info)
         sig_s = {k: v[s][..., ::n_sub] for k, v in sig.items()}
-        states = {"vehicle_acc": _vehicle_acc(prob, out, s)[:, ::n_sub]}
+        states = {"vehicle_acc": vehicle_acc[s][:, ::n_sub]}
         results.append(Result(t, sig_s, info, model=setup["model"],
                               options=dataclasses.replace(o, seed=seed), states=states))
     phases.update({"set-up": t1 - t0, "irregularity": t2 - t1, "loop": t3 - t2,
@@ -381,10 +391,9 @@ def _batch_signals(prob: Crossing, out: dict[str, Any], track: bool, first: int
         dof = int(m.rail_dofs[int(np.argmin(np.abs(m.rail_x - m.x_mid))), 0])
         it = out["interp"]
         w = np.where(it.dofs == dof, it.N, 0.0).sum(-1)  # F_r at the node: (n_w, nt)
-        e = np.einsum("jk,bjki->bik", w, out["force_blocks"])
-        s["excitation_midspan"] = e.reshape(-1, e.shape[-1])[:out["S"]]
+        s["excitation_midspan"] = np.einsum("jk,sjk->sk", w, F)
     c = int(np.searchsorted(out["train_dofs"], first))
-    s["car1_acc"] = np.stack([acc[c] for acc in out["train_acc"]])
+    s["car1_acc"] = out["train_acc"][:, c]
     for name in prob.probes:
         if "@" in name:
             s[f"{name}_disp"] = probe(name, 0)
@@ -393,12 +402,14 @@ def _batch_signals(prob: Crossing, out: dict[str, Any], track: bool, first: int
     return s
 
 
-def _vehicle_acc(prob: Crossing, out: dict[str, Any], s: int) -> NDArray:
-    """(n_vehicles, nt) body accelerations of realisation ``s`` (NaN: no body)."""
+def _vehicle_acc(prob: Crossing, out: dict[str, Any]) -> NDArray:
+    """(S, n_vehicles, nt) body accelerations of every realisation (NaN: no body)."""
     b = np.asarray([0] if prob.body_dofs is None else prob.body_dofs)
-    acc = np.full((b.size, prob.t.size), np.nan)
+    S, nt = out["S"], prob.t.size
+    acc = np.full((S, b.size, nt), np.nan)
     ok = b >= 0
-    acc[ok] = out["train_acc"][s][np.searchsorted(out["train_dofs"], b[ok])]
+    cols = np.searchsorted(out["train_dofs"], b[ok])
+    acc[:, ok] = out["train_acc"][:, cols]
     return acc
 
 

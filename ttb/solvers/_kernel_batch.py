@@ -166,6 +166,18 @@ def _stencil(gs, start, taps):
 
 
 @njit(inline="always")
+def _unpack(buf, nq, nk, dst, nt, k0):
+    """Records of ``nk`` steps, step-major in ``buf`` (nk, nq, B), into ``dst`` (B, nq, nt)
+    from step ``k0``: each realisation's history contiguous (read in order, written along
+    ``B`` short runs)."""
+    for q in range(nq):
+        for kk in range(nk):
+            src = (kk * nq + q) * _W
+            for i in range(_W):
+                dst[(i * nq + q) * nt + k0 + kk] = buf[src + i]
+
+
+@njit(inline="always")
 def _lu_apply(A, piv, bv, nm):
     """:func:`ttb.solvers._linalg.lu_apply` on block vectors ``bv[c * B : (c + 1) * B]``."""
     z = _splat(0.0)
@@ -191,18 +203,20 @@ def advance_block(X, k0, k1, k_on, dt, beta, gamma, ck_ptr, ck_idx, ck_dat, uc_p
                   uc_dat, ur_ptr, ur_idx, ur_dat, rdiag, n_tb, gt_ptr, gt_idx, gt_dat, t0,
                   mcount, slots, D, cf, Esl, LU, piv, c1_a, k1_a, W, gs, n_g, gbase, gtaps,
                   stride, qrows, on, trows, tw, dummy, pd, tpd, rec, rect, F, Z, y0, cor, rt,
-                  qb, bv):
+                  qb, bv, recb, rectb, Fb):
     """Integrate steps ``k0..k1-1`` of one block of :data:`BLOCK` realisations; -1, or
     ``k1 - 1`` if the state has blown up by then.
 
     Every block array is flat, entry ``i`` the vector ``[i * B, (i + 1) * B)`` of the
     block's lanes: the state ``X`` (rows u, v, a of ``n`` entries each), the irregularity
-    grid ``gs`` (n_c rows of ``n_g`` nodes), the records ``rec`` (nt, 3, n_probe) at the DOFs
-    ``pd``, ``rect`` (nt, n_tpd) accelerations at the state rows ``tpd`` and ``F`` (n_w,
-    nt) the wheel-rail forces (Eq. 18 on rigid ground); the scratch ``Z`` [v~; u~], ``y0``,
-    ``cor``, ``rt``, ``qb`` (W minus each wheel's load), ``bv`` (the contact right-hand
-    sides). The contact data of step ``k`` are row ``k - k0`` of :func:`prepare_contacts`'
-    outputs; wheel ``j``'s loads ``k_1 z + c_1 z'`` and ``k_1 z + c_1 z' + m_w z''`` are the
+    grid ``gs`` (n_c rows of ``n_g`` nodes). The records are realisation-major (lane ``l``'s
+    history contiguous): ``rec`` (B, 3, n_probe, nt) at the DOFs ``pd``, ``rect`` (B, n_tpd,
+    nt) accelerations at the state rows ``tpd`` and ``F`` (B, n_w, nt) the wheel-rail forces
+    (Eq. 18 on rigid ground); the steps of the range are gathered step-major in ``recb,
+    rectb, Fb`` and unpacked at its end. The scratch: ``Z`` [v~; u~], ``y0``, ``cor``,
+    ``rt``, ``qb`` (W minus each wheel's load), ``bv`` (the contact right-hand sides).
+    The contact data of step ``k`` are row ``k - k0`` of :func:`prepare_contacts`' outputs;
+    wheel ``j``'s loads ``k_1 z + c_1 z'`` and ``k_1 z + c_1 z' + m_w z''`` are the
     stencils ``gtaps[j]`` over the rows ``qrows[j]`` of ``gs`` from node ``gbase[j] + stride
     k``. Steps before ``k_on`` (no wheel on the rail yet) step the train alone.
     """
@@ -262,7 +276,7 @@ def advance_block(X, k0, k1, k_on, dt, beta, gamma, ck_ptr, ck_idx, ck_dat, uc_p
             for i in range(n):
                 vstore(cor, i * _W, z)
             for s_ in range(m):
-                vstore(F, (slots[kk, s_] * nt + k) * _W, vload(bv, s_ * _W, z))
+                vstore(Fb, (kk * n_w + slots[kk, s_]) * _W, vload(bv, s_ * _W, z))
                 for e in range(ent):  # rail entries carry lambda_0, train entries lambda_1
                     d = D[kk, s_, e] * _W
                     q = 0 if e < 4 else 1
@@ -288,12 +302,16 @@ def advance_block(X, k0, k1, k_on, dt, beta, gamma, ck_ptr, ck_idx, ck_dat, uc_p
                     r = trows[j, a] * _W
                     acc = vfma(vload(X, U0 + r, z), k1_a[j] * tw[j, a], acc)
                     acc = vfma(vload(X, V0 + r, z), c1_a[j] * tw[j, a], acc)
-                vstore(F, (j * nt + k) * _W, acc)
-        for c in range(n_pd):
-            for r in range(3):
-                vstore(rec, ((k * 3 + r) * n_pd + c) * _W, vload(X, (r * n + pd[c]) * _W, z))
+                vstore(Fb, (kk * n_w + j) * _W, acc)
+        for r in range(3):
+            for c in range(n_pd):
+                vstore(recb, ((kk * 3 + r) * n_pd + c) * _W, vload(X, (r * n + pd[c]) * _W, z))
         for c in range(n_tpd):
-            vstore(rect, (k * n_tpd + c) * _W, vload(X, A0 + tpd[c] * _W, z))
+            vstore(rectb, (kk * n_tpd + c) * _W, vload(X, A0 + tpd[c] * _W, z))
+    nk = k1 - k0
+    _unpack(recb, 3 * n_pd, nk, rec, nt, k0)
+    _unpack(rectb, n_tpd, nk, rect, nt, k0)
+    _unpack(Fb, n_w, nk, F, nt, k0)
     # blow-up check at the end of the range (a state that explodes stays so)
     big = z
     chk = z  # a * 0 summed: NaN as soon as an acceleration is not finite

@@ -23,7 +23,9 @@ References
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
 import numpy as np
@@ -104,6 +106,7 @@ def run_batch(
     train_dofs: NDArray | None = None,
     at_rest_start: bool = False,
     progress: Callable[[float], None] | None = None,
+    threads: int | None = None,
 ) -> dict[str, Any]:
     """Integrate the coupled crossing for ``S`` irregularity realisations at once.
 
@@ -122,15 +125,18 @@ def run_batch(
     at_rest_start : bool
         A wheel on the rail at ``t = 0`` reports the force of Eq. 18 with the rail at rest.
     progress : callable(fraction), optional
+    threads : int, optional
+        Threads that integrate the blocks of :data:`BLOCK` realisations side by side (the
+        compiled loop releases the GIL). Default: one per block, at most one per core this
+        process may use; 1 inside a pool of worker processes that already fill the cores.
 
     Returns
     -------
-    dict with ``probe_dofs``; ``rec`` (n_blocks, nt, 3, n_probe_dofs, BLOCK) ``u, v, a`` at
-    the probe DOFs (:func:`probe_history`); ``train_dofs`` and ``train_acc``: realisation
-    ``s``'s accelerations (n, nt) at them;
-    ``forces``: realisation ``s``'s wheel-rail forces (n_w, nt) (N, static load included),
-    views of ``force_blocks`` (n_blocks, n_w, nt, BLOCK); ``on`` (n_w, nt); ``interp`` the
-    contact links; ``S``.
+    dict with ``probe_dofs``; ``rec`` (S, 3, n_probe_dofs, nt) ``u, v, a`` at the probe DOFs
+    (:func:`probe_history`); ``train_dofs`` and ``train_acc`` (S, n, nt) the accelerations
+    at them; ``forces`` (S, n_w, nt) the wheel-rail forces (N, static load included);
+    ``on`` (n_w, nt); ``interp`` the contact links; ``S``. Each realisation's histories are
+    contiguous.
     """
     z0 = np.atleast_2d(np.asarray(z0, dtype=float))
     S = z0.shape[0]
@@ -171,17 +177,18 @@ def run_batch(
                              .transpose(2, 0, 1, 3))
     gs = np.pad(vals, ((0, pad), (0, 0), (0, 0))).reshape(nb, B, *vals.shape[1:])
     gs = np.ascontiguousarray(gs.transpose(0, 2, 3, 1))  # (nb, n_c, n_g, B)
-    # records: step 0 here, every later step written by the loop
-    rec = np.empty((nb, nt, 3, pd.size, B))
-    rect = np.empty((nb, nt, tpd.size, B))
-    F = np.empty((nb, n_w, nt, B))
-    Xp = X.transpose(1, 2, 0, 3)  # (3, n, nb, B) view
-    rec[:, 0] = Xp[:, pd].transpose(2, 0, 1, 3)
-    rect[:, 0] = Xp[2, t0 + tpd].transpose(1, 0, 2)
+    # records, realisation-major (each realisation's histories contiguous): step 0 here,
+    # every later step written by the loop
+    rec = np.empty((Sp, 3, pd.size, nt))
+    rect = np.empty((Sp, tpd.size, nt))
+    F = np.empty((Sp, n_w, nt))
+    X0p = np.pad(X0, ((0, 0), (0, 0), (0, pad)))  # (3, n, Sp)
+    rec[:, :, :, 0] = X0p[:, pd].transpose(2, 0, 1)
+    rect[:, :, 0] = X0p[2, t0 + tpd].T
     F0 = W[None, :] - q0[1] + k1[None, :] * (T.T @ X0[0, t0:]).T
     if not at_rest_start:
         F0 = np.where(on[None, :, 0], 0.0, F0)
-    F[:, :, 0] = np.pad(F0, ((0, pad), (0, 0))).reshape(nb, B, n_w).transpose(0, 2, 1)
+    F[:, :, 0] = np.pad(F0, ((0, pad), (0, 0)))
     # constant operators
     uc = _upper_csc(st._cb)
     rdiag = 1.0 / st._cb[-1]
@@ -207,8 +214,12 @@ def run_batch(
     Esl = np.zeros((ch, 2, m_max, ent))
     LU = np.zeros((ch, 2 * m_max, 2 * m_max))
     piv = np.zeros((ch, 2 * m_max), dtype=np.int64)
-    Z, y0, cor = np.zeros(2 * n * B), np.zeros(n * B), np.zeros(n * B)
-    rt, qb, bv = np.zeros(n * B), np.zeros(n_w * B), np.zeros(2 * m_max * B)
+    n_th = _threads(threads, nb)
+    # scratch of each thread: [v~; u~], y0, the correction, the train rows, the wheel loads,
+    # the contact right-hand sides and the records of a chunk (step-major)
+    scratch = [(np.zeros(2 * n * B), np.zeros(n * B), np.zeros(n * B), np.zeros(n * B),
+                np.zeros(n_w * B), np.zeros(2 * m_max * B), np.zeros(ch * 3 * pd.size * B),
+                np.zeros(ch * tpd.size * B), np.zeros(ch * n_w * B)) for _ in range(n_th)]
     Xf, gsf = X.reshape(nb, -1), gs.reshape(nb, -1)
     recf, rectf, Ff = rec.reshape(nb, -1), rect.reshape(nb, -1), F.reshape(nb, -1)
     n_g = vals.shape[2]
@@ -216,31 +227,44 @@ def run_batch(
     base = np.ascontiguousarray(loads.base, dtype=np.int64)
     rows = np.ascontiguousarray(rows, dtype=np.int64)
     mw_a, c1_a, k1_a = (np.ascontiguousarray(a, dtype=float) for a in (mw, c1, k1))
-    k = 1
-    while k < nt:
-        k_end = min(nt, k + ch)
-        prepare_contacts(k, k_end, prob.dt, prob.beta, prob.gamma, float(prob.speed), mw_a,
-                         c1_a, k1_a, on, dofs, Nw, Nx, Nxx, trows, tw, st.dummy, st.G,
-                         mcount, slots, D, cf, Esl, LU, piv)
-        for b in range(nb):
-            bad = advance_block(Xf[b], k, k_end, k_on, prob.dt, prob.beta, prob.gamma, *ck,
-                                *uc, *ur, rdiag, n_tb, gt_ptr, gt_idx, gt_dat, t0, mcount,
-                                slots, D, cf, Esl, LU, piv, c1_a, k1_a, W, gsf[b], n_g, base,
-                                taps, int(loads.stride), rows, on, trows, tw, st.dummy, pd,
-                                t0 + tpd, recf[b], rectf[b], Ff[b], Z, y0, cor, rt, qb, bv)
-            if bad >= 0:
-                u = np.abs(X[b, 0]).max()
-                raise InstabilityError(
-                    f"batched time integration blew up by step {bad} (t = "
-                    f"{prob.t[bad]:.4f} s): max |u| = {u:.3e}", step=int(bad),
-                    time=float(prob.t[bad]), speed=prob.speed, samples=S)
-        if progress is not None:
-            progress(k_end / nt)
-        k = k_end
-    train_acc = [rect[s // B, :, :, s % B].T for s in range(S)]  # views
-    return {"probe_dofs": pd, "rec": rec, "S": S, "train_dofs": tpd, "train_acc": train_acc,
-            "force_blocks": F, "forces": [F[s // B, :, :, s % B] for s in range(S)], "on": on,
-            "interp": it}
+    args = (prob.dt, prob.beta, prob.gamma, *ck, *uc, *ur, rdiag, n_tb, gt_ptr, gt_idx, gt_dat,
+            t0, mcount, slots, D, cf, Esl, LU, piv, c1_a, k1_a, W)
+    tail = (n_g, base, taps, int(loads.stride), rows, on, trows, tw, st.dummy, pd, t0 + tpd)
+
+    def advance(b: int, k: int, k_end: int, sc: tuple) -> int:
+        return advance_block(Xf[b], k, k_end, k_on, *args, gsf[b], *tail, recf[b], rectf[b],
+                             Ff[b], *sc)
+
+    pool = ThreadPoolExecutor(max_workers=n_th) if n_th > 1 else None
+    try:
+        k = 1
+        while k < nt:
+            k_end = min(nt, k + ch)
+            prepare_contacts(k, k_end, prob.dt, prob.beta, prob.gamma, float(prob.speed), mw_a,
+                             c1_a, k1_a, on, dofs, Nw, Nx, Nxx, trows, tw, st.dummy, st.G,
+                             mcount, slots, D, cf, Esl, LU, piv)
+            if pool is None:
+                bads = [(b, advance(b, k, k_end, scratch[0])) for b in range(nb)]
+            else:  # the blocks of a chunk on the cores, each thread with its own scratch
+                groups = pool.map(lambda i, k=k, k_end=k_end: [
+                    (b, advance(b, k, k_end, scratch[i])) for b in range(i, nb, n_th)],
+                    range(n_th))
+                bads = sorted(x for group in groups for x in group)
+            for b, bad in bads:
+                if bad >= 0:
+                    u = np.abs(X[b, 0]).max()
+                    raise InstabilityError(
+                        f"batched time integration blew up by step {bad} (t = "
+                        f"{prob.t[bad]:.4f} s): max |u| = {u:.3e}", step=int(bad),
+                        time=float(prob.t[bad]), speed=prob.speed, samples=S)
+            if progress is not None:
+                progress(k_end / nt)
+            k = k_end
+    finally:
+        if pool is not None:
+            pool.shutdown()
+    return {"probe_dofs": pd, "rec": rec[:S], "S": S, "train_dofs": tpd,
+            "train_acc": rect[:S], "forces": F[:S], "on": on, "interp": it}
 
 
 def probe_history(out: dict[str, Any], dofs: NDArray, weights: NDArray, row: int
@@ -248,9 +272,24 @@ def probe_history(out: dict[str, Any], dofs: NDArray, weights: NDArray, row: int
     """``sum_c weights[c] X[row, dofs[c]]`` over time for every realisation, (S, nt)
     (``row`` 0, 1, 2: displacement, velocity, acceleration)."""
     cols = np.searchsorted(out["probe_dofs"], np.asarray(dofs))
-    h = np.einsum("bkcs,c->bsk", out["rec"][:, :, row][:, :, cols], np.asarray(weights,
-                                                                               dtype=float))
-    return h.reshape(-1, h.shape[-1])[:out["S"]]
+    rec = out["rec"][:, row]  # (S, n_probe_dofs, nt)
+    h = np.zeros((rec.shape[0], rec.shape[2]))
+    for c, w in zip(cols, np.asarray(weights, dtype=float), strict=True):  # one axpy each
+        if w != 0.0:
+            h += w * rec[:, c]
+    return h
+
+
+def _threads(threads: int | None, n_blocks: int) -> int:
+    """Threads for ``n_blocks`` blocks: ``threads`` or one per usable core (at most one per
+    block)."""
+    if threads is None:
+        try:
+            cores = len(os.sched_getaffinity(0))
+        except AttributeError:  # pragma: no cover - not on Linux
+            cores = os.cpu_count() or 1
+        threads = cores
+    return max(1, min(int(threads), n_blocks))
 
 
 def _probe_dofs(prob: Crossing) -> NDArray:
