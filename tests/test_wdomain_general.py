@@ -182,7 +182,7 @@ def test_paper_coupling_on_a_deck_under_a_mixed_train():
 
 
 # ------------------------------------------------------------------------------------------
-# what is refused, before any long computation
+# what is refused, before any long computation (and what no longer is)
 # ------------------------------------------------------------------------------------------
 def test_a_wheel_loading_the_rail_at_the_start_is_refused():
     model = _track_model()
@@ -205,9 +205,13 @@ def test_general_model_cwt_options_are_validated():
         solve_cwt(prob, prob.model, CwtOptions())
 
 
-def test_modal_deck_damping_is_refused():
-    # the modal term is low-rank on the banded C: the along-b integration carries C only
+def test_modal_deck_damping_is_carried_by_the_along_b_integration():
+    # the modal term is low-rank on the banded C: the along-b integration carries it by
+    # Woodbury, so the exact coupling is again the monolithic answer with the same damping
     model = dataclasses.replace(_deck_model(MIXED), damping="modal")
-    with pytest.raises(ValueError, match=r"Model.damping='modal' .* use Model.damping="
-                                         r"'rayleigh' or 'stiffness'"):
-        ttb.simulate(model, 150.0, method="cwt", **BANK)
+    mono, r, err = _compare(model, 150.0, (5.0, 15.0), (0, 1), **BANK)
+    for k, v in err.items():  # measured: 1e-8 to 1e-6
+        assert v < 1e-4, (k, v)
+    # ... and not the Rayleigh-damped one
+    ray = ttb.simulate(dataclasses.replace(model, damping="rayleigh"), 150.0)
+    assert _rel(r.bridge_acc(15.0), ray.bridge_acc(15.0)) > 100 * err["acc@15"]
