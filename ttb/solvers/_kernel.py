@@ -113,6 +113,72 @@ def banded_inverse(ut, rdiag, ks):
 
 
 @njit(cache=True, nogil=True)
+def contact_window(ut, rdiag, ks, used, cw):
+    """Entries ``G[used[c], used[c + o - cw]]`` of ``G = (U^T U)^-1`` as ``Gc[c, o]``
+    (``|o - cw| <= cw``; outside the range of ``used``: 0), from one profile solve per column
+    ``used[c]``, symmetrised as :func:`banded_inverse` does (``O(n_c n b)``, no ``n x n``
+    array)."""
+    n = ut.shape[0]
+    b = ut.shape[1] - 1
+    nc = used.size
+    R = np.zeros((nc, 2 * cw + 1))
+    rp = np.zeros(n + b)
+    col = np.zeros(n)
+    for c in range(nc):
+        for i in range(n):
+            col[i] = 0.0
+        col[used[c]] = 1.0
+        _profile_solve(ut, rdiag, ks, col, n, rp)
+        for o in range(2 * cw + 1):
+            c2 = c + o - cw
+            if 0 <= c2 < nc:
+                R[c, o] = col[used[c2]]
+    Gc = np.zeros((nc, 2 * cw + 1))
+    for c in range(nc):
+        for o in range(2 * cw + 1):
+            c2 = c + o - cw
+            if 0 <= c2 < nc:
+                Gc[c, o] = R[c, o] if o == cw else 0.5 * (R[c, o] + R[c2, 2 * cw - o])
+    return Gc
+
+
+@njit(cache=True, nogil=True)
+def solve_columns(ut, rdiag, ks, B):
+    """``(U^T U)^-1 B`` column by column (profile solves), ``B`` (n, r) unchanged."""
+    n = ut.shape[0]
+    b = ut.shape[1] - 1
+    X = np.zeros(B.shape)
+    rp = np.zeros(n + b)
+    col = np.zeros(n)
+    for q in range(B.shape[1]):
+        for i in range(n):
+            col[i] = B[i, q]
+        _profile_solve(ut, rdiag, ks, col, n, rp)
+        for i in range(n):
+            X[i, q] = col[i]
+    return X
+
+
+@njit(inline="always")
+def _gw(Gc, cidx, cw, i, j):
+    """``G[i, j]`` of the track-bridge base inverse from its contact window (0 unless both
+    are contact DOFs)."""
+    ci = cidx[i]
+    cj = cidx[j]
+    if ci < 0 or cj < 0:
+        return 0.0
+    return Gc[ci, cj - ci + cw]
+
+
+@njit(inline="always")
+def _gt(Gt, t0, i, j):
+    """``G[i, j]`` of the train block (0 unless both are train DOFs)."""
+    if i < t0 or j < t0:
+        return 0.0
+    return Gt[i - t0, j - t0]
+
+
+@njit(cache=True, nogil=True)
 def newmark_small(Gt, c_ptr, c_idx, c_dat, k_ptr, k_idx, k_dat, F, dt, beta, gamma, U):
     """Acceleration-form Newmark of a small constant system (the train alone on rigid ground).
 
@@ -189,12 +255,13 @@ def _lowrank_solve(y, rows, U, Y, H, n_tb, w, g):
 
 
 @njit(cache=True, nogil=True)
-def _capacitance(G, D, Wsl, Esl, m, coupled, n_T, capm, hv):
+def _capacitance(Gc, cidx, cw, Gt, t0, D, Wsl, Esl, m, coupled, n_T, capm, hv):
     """Capacitance ``W G E`` (without the identity) of the ``m`` wheels of one step.
 
-    G is block diagonal (track | train), so with g = G[rail_i, rail_j] (4 x 4) and
-    h = g N_j:  [0i,0j] = R_i h, [1i,0j] = Q_i h, [0i,1j] = -kap Tw_i G[tr_i, tr_j] Tw_j,
-    [1i,1j] = 0.
+    G is block diagonal (track | train): its track part is read from the contact window
+    ``Gc, cidx, cw`` (:func:`contact_window`), its train part from ``Gt`` (rows from ``t0``).
+    With g = G[rail_i, rail_j] (4 x 4) and h = g N_j:  [0i,0j] = R_i h, [1i,0j] = Q_i h,
+    [0i,1j] = -kap Tw_i G[tr_i, tr_j] Tw_j, [1i,1j] = 0.
     """
     for s2 in range(m):
         for s_ in range(m):
@@ -202,7 +269,7 @@ def _capacitance(G, D, Wsl, Esl, m, coupled, n_T, capm, hv):
                 da = D[s_, a]
                 t_ = 0.0
                 for bb in range(4):
-                    t_ += G[da, D[s2, bb]] * Esl[0, s2, bb]
+                    t_ += _gw(Gc, cidx, cw, da, D[s2, bb]) * Esl[0, s2, bb]
                 hv[a] = t_
             acc0 = 0.0
             acc1 = 0.0
@@ -217,14 +284,16 @@ def _capacitance(G, D, Wsl, Esl, m, coupled, n_T, capm, hv):
                 for a in range(n_T):
                     da = D[s_, 4 + a]
                     for bb in range(n_T):
-                        acc += Wsl[0, s_, 4 + a] * G[da, D[s2, 4 + bb]] * Esl[1, s2, 4 + bb]
+                        acc += (Wsl[0, s_, 4 + a] * _gt(Gt, t0, da, D[s2, 4 + bb])
+                                * Esl[1, s2, 4 + bb])
                 capm[s_, m + s2] = acc
                 capm[m + s_, m + s2] = 0.0
 
 
 @njit(cache=True, nogil=True)
 def run_kernel(X, nt, dt, beta, gamma, V, coupled, mw_a, c1_a, k1_a, implicit,
-               ck_ptr, ck_idx, ck_dat, ut, rdiag, ks, n_tb, Gt, gt_lo, gt_hi, t0, G, f_t,
+               ck_ptr, ck_idx, ck_dat, ut, rdiag, ks, n_tb, Gt, gt_lo, gt_hi, t0, G, Gc,
+               cidx, cw, f_t,
                on, dofs, Nw, Nxw, Nxxw, bias0, trows, tw, dummy,
                pd, rec, F, hist_t, store_all, hist_all, record_kin, kin, banded_corr,
                lr_rows, lr_U, lr_D, lr_Y, lr_H):
@@ -237,7 +306,10 @@ def run_kernel(X, nt, dt, beta, gamma, V, coupled, mw_a, c1_a, k1_a, implicit,
     ``banded_corr``: apply the contact correction through the banded factor (``O(n b)``)
     instead of rows of the dense base inverse (``O(n)`` per contact entry; large models).
     ``gt_lo, gt_hi`` (n_t,): the columns ``gt_lo[i] <= j < gt_hi[i]`` outside which row ``i``
-    of the train block ``Gt`` is zero (one block per vehicle). ``ut, rdiag, ks``: the factor
+    of the train block ``Gt`` is zero (one block per vehicle). ``Gc, cidx, cw``: the
+    track-bridge base inverse between contact DOFs (:func:`contact_window`), all the
+    capacitance reads; ``G`` the dense base inverse, read only when ``banded_corr`` is
+    false. ``ut, rdiag, ks``: the factor
     of :func:`banded_cholesky` of the banded part ``S_b`` of the track-bridge block.
     ``lr_*``: a constant low-rank damping term ``C_l = U D U^T`` on the rows ``lr_rows``
     (modal damping of the deck; ``r = 0`` columns: none), with ``Y = S_b^-1 U`` and ``H`` of
@@ -346,7 +418,7 @@ def run_kernel(X, nt, dt, beta, gamma, V, coupled, mw_a, c1_a, k1_a, implicit,
             if implicit and coupled:
                 # [[I + P, B], [Q, I]] [l0; l1] = [b0; b1]: eliminate l1 = b1 - Q l0 and solve
                 # the m x m Schur complement (I + P - B Q) l0 = b0 - B b1 (B: per car)
-                _capacitance(G, D, Wsl, Esl, m, coupled, n_T, capm, hv)
+                _capacitance(Gc, cidx, cw, Gt, t0, D, Wsl, Esl, m, coupled, n_T, capm, hv)
                 for i in range(m):
                     for j in range(m):
                         cs[i, j] = capm[i, j]
@@ -366,7 +438,7 @@ def run_kernel(X, nt, dt, beta, gamma, V, coupled, mw_a, c1_a, k1_a, implicit,
                         s -= capm[m + i, j] * lam[j]
                     lam[m + i] = s
             elif implicit:
-                _capacitance(G, D, Wsl, Esl, m, coupled, n_T, capm, hv)
+                _capacitance(Gc, cidx, cw, Gt, t0, D, Wsl, Esl, m, coupled, n_T, capm, hv)
                 for i in range(nm):
                     capm[i, i] += 1.0
                     lam[i] = bvec[i]

@@ -48,13 +48,15 @@ _splat = vsplat32
 
 @njit(cache=True, nogil=True)
 def prepare_contacts(k0, k1, dt, beta, gamma, V, mw_a, c1_a, k1_a, on, dofs, Nw, Nxw, Nxxw,
-                     trows, tw, dummy, G, mcount, slots, D, cf, Esl, LU, piv):
+                     trows, tw, dummy, Gc, cidx, cw, Gt, t0, mcount, slots, D, cf, Esl, LU,
+                     piv):
     """Contact data of steps ``k0..k1-1`` (row ``kk = k - k0`` of every output).
 
     ``mcount[kk]`` wheels on the rail, ``slots[kk, :m]`` which; per slot and entry ``e``
     (4 rail DOFs, then the rows of the wheel's column of T) the DOF ``D``, the factors ``cf``
     of ``(v~, u~, y0)`` at that DOF in the two contact equations, the force directions
-    ``Esl``; ``LU, piv`` the factors of ``I + W G E``.
+    ``Esl``; ``LU, piv`` the factors of ``I + W G E`` (``G`` read from the contact window
+    ``Gc, cidx, cw`` and the train block ``Gt`` from row ``t0``).
     """
     n_w = on.shape[0]
     n_T = trows.shape[1]
@@ -111,7 +113,7 @@ def prepare_contacts(k0, k1, dt, beta, gamma, V, mw_a, c1_a, k1_a, on, dofs, Nw,
                 D[kk, s_, e] = Ds[s_, e]
                 Esl[kk, 0, s_, e] = Es[0, s_, e]
                 Esl[kk, 1, s_, e] = Es[1, s_, e]
-        _capacitance(G, Ds, Wsl, Es, m, True, n_T, capm, hv)
+        _capacitance(Gc, cidx, cw, Gt, t0, Ds, Wsl, Es, m, True, n_T, capm, hv)
         nm = 2 * m
         for i in range(nm):
             capm[i, i] += 1.0

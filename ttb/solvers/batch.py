@@ -197,7 +197,8 @@ def run_batch(
     uc = (uc[0], uc[1], -uc[2] * np.repeat(rdiag, np.diff(uc[0])))
     ur = (Ur.indptr.astype(np.int64), Ur.indices.astype(np.int64),
           -Ur.data * np.repeat(rdiag, np.diff(Ur.indptr)))
-    gt_ptr, gt_idx, gt_dat = _csr(st.G[t0:, t0:])
+    gt_ptr, gt_idx, gt_dat = _csr(st.Gt)
+    Gc, cidx, cw = st.contact_window()
     CK = st.CK
     ck = (CK.indptr.astype(np.int64), CK.indices.astype(np.int64), CK.data.astype(float))
     it = st._interp
@@ -241,7 +242,8 @@ def run_batch(
         while k < nt:
             k_end = min(nt, k + ch)
             prepare_contacts(k, k_end, prob.dt, prob.beta, prob.gamma, float(prob.speed), mw_a,
-                             c1_a, k1_a, on, dofs, Nw, Nx, Nxx, trows, tw, st.dummy, st.G,
+                             c1_a, k1_a, on, dofs, Nw, Nx, Nxx, trows, tw, st.dummy, Gc,
+                             cidx, cw, st.Gt, t0,
                              mcount, slots, D, cf, Esl, LU, piv)
             if pool is None:
                 bads = [(b, advance(b, k, k_end, scratch[0])) for b in range(nb)]

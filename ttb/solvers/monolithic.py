@@ -20,8 +20,8 @@ for every wheel j on the rail, rank-one terms in the rail DOFs under it (moving 
 Algorithm (acceleration form of Newmark, ``S = M + gamma dt C + beta dt^2 K``)
 --------------------------------------------------------------------------------
 ``S(t) = S0 + U(t) W(t)`` with ``S0 = diag(S_tb, S_t)`` constant and ``U W`` of rank
-``<= 2 m`` (``m`` wheels on the rail): ``U = [N_j^T ; 0 | 0 ; T_j]``. With the dense inverse
-``G = S0^{-1}`` precomputed once (a few hundred DOFs) the Woodbury identity gives
+``<= 2 m`` (``m`` wheels on the rail): ``U = [N_j^T ; 0 | 0 ; T_j]``. With ``G = S0^{-1}``
+the Woodbury identity gives
 
     a = y0 + Z lambda,   y0 = G r,   Z = G U,   (I + W Z) lambda = f_c - W y0
 
@@ -33,12 +33,19 @@ then a handful of small BLAS calls on preallocated buffers: one sparse product f
 history terms, one dense ``G`` product, gathers at the contact DOFs, a ``2m x 2m`` product and
 a rank-``6m`` correction.
 
-The factor of ``S_tb`` and ``G`` do not depend on the speed and are reused between crossings
-(:mod:`ttb.solvers._factor`). A deck with modal damping (``damping="modal"``) adds a constant
-low-rank term ``C_l = U D U^T`` to the banded ``C`` (:func:`damping_lowrank`); it stays out of
-the banded factor: ``S_tb = S_b + gamma dt C_l`` is inverted by the Woodbury identity with
-``Y = S_b^-1 U`` and a small ``r x r`` matrix precomputed once, and ``C_l v~`` joins the
-history terms (``O(n r)`` per step, no dense matrix in the banded path).
+``y0`` and the correction ``Z lambda`` are banded solves (small models: rows of a dense ``G``,
+a few hundred DOFs). The capacitance reads ``G`` only between the DOFs under the wheels of
+one step: large models keep just those entries, the *contact window* (one banded solve per
+contact DOF, ``n_c (2 cw + 1)`` numbers, ``cw`` the spread of the DOFs under the train; no
+``n x n`` array), so memory and set-up grow with the bridge's length and the cost per step
+is linear in the DOFs. The factor of ``S_tb`` and the window do not depend on the speed and
+are reused between crossings (:mod:`ttb.solvers._factor`).
+
+A deck with modal damping (``damping="modal"``) adds a constant low-rank term ``C_l = U D U^T``
+to the banded ``C`` (:func:`damping_lowrank`); it stays out of the banded factor:
+``S_tb = S_b + gamma dt C_l`` is inverted by the Woodbury identity with ``Y = S_b^-1 U`` and a
+small ``r x r`` matrix precomputed once, and ``C_l v~`` joins the history terms (``O(n r)``
+per step, no dense matrix in the banded path).
 
 The same stepper, with the train dropped, solves the track under prescribed wheel forces
 (``mode="force"``: moving forces, the paper's iteration) or with the wheelset mass kept as an
@@ -59,10 +66,18 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
-from ttb.crossing import Crossing, contact_coefficients, kinematic_weights, rail_kinematics
+from ttb.crossing import Crossing
 from ttb.errors import InstabilityError
 from ttb.model.track_bridge import RailInterpolation
-from ttb.solvers._factor import base_factor, time_major, train_inverse
+from ttb.solvers._factor import (
+    base_factor,
+    base_inverse,
+    contact_inverse,
+    solve_base,
+    time_major,
+    train_inverse,
+)
+from ttb.solvers._numpy_loop import run_numpy
 from ttb.solvers.coupled import coupled_matrices, damping_lowrank
 from ttb.solvers.newmark import newmark_constant
 
@@ -77,8 +92,6 @@ __all__ = ["Stepper", "coupled_matrices", "run_crossing", "damping_lowrank", "MO
 
 MODES = ("coupled", "added_mass", "force")
 
-# Chunk of steps whose capacitance matrices are prepared together (memory ~ chunk * (2m)^2).
-_CHUNK = 256
 # |u| (m or rad) beyond which a state is declared exploding.
 _BLOWUP = 10.0
 # Track-bridge DOFs from which the compiled loop applies the contact correction through the
@@ -126,13 +139,15 @@ class Stepper:
         self.dummy = n_tb  # index of an always-zero slot in the state vector
         n = n_tb + 1 + n_t
         self.n = n
-        # constant base: S0 = blockdiag(S_tb, 1, S_t), G = S0^-1 (dense)
+        # constant base: S0 = blockdiag(S_tb, 1, S_t); its inverse G = S0^-1 is dense only
+        # for small models (the compiled loop then corrects through rows of G)
         S_tb = sp.csr_matrix(p.M + ga * dt * p.C + be * dt**2 * p.K)
         base = base_factor(S_tb)  # S_tb = U^T U, banded (the same for every speed: cached)
+        self._base = base
         self._ut, self._rdiag, self._ks = base.ut, base.rdiag, base.ks
         self._cb = base.cb
-        G = np.zeros((n, n))
-        G[:n_tb, :n_tb] = base.G
+        self.dense = n_tb < _BANDED_CORRECTION_DOFS
+        Gb = base_inverse(base) if self.dense else None
         self._lr = None
         lr = damping_lowrank(p)
         if lr is not None:
@@ -140,19 +155,25 @@ class Stepper:
             # Y = S_b^-1 U and H = E (I + U^T Y E)^-1, precomputed once
             rows, U, D = (np.ascontiguousarray(a) for a in lr)
             E = ga * dt * D
-            Y = np.ascontiguousarray(base.G[:, rows] @ U)
+            if Gb is not None:
+                Y = np.ascontiguousarray(Gb[:, rows] @ U)
+            else:
+                Uf = np.zeros((n_tb, U.shape[1]))
+                Uf[rows] = U
+                Y = solve_base(base, Uf)
             H = E @ np.linalg.inv(np.eye(D.shape[0]) + (U.T @ Y[rows]) @ E)
             H = 0.5 * (H + H.T)
-            G[:n_tb, :n_tb] -= Y @ H @ Y.T
             self._lr = (rows.astype(np.int64), U, D, Y, H)
+        self.Gt = (train_inverse(p.Mt, p.Ct, p.Kt, dt, be, ga) if n_t
+                   else np.zeros((0, 0)))
+        self._G = self._GT = self._win = None
+        if self.dense:
+            self._dense_inverse(Gb)
         Cs = [sp.csr_matrix(p.C), sp.csr_matrix((1, 1))]
         Ks = [sp.csr_matrix(p.K), sp.csr_matrix((1, 1))]
         if n_t:
-            G[n_tb + 1:, n_tb + 1:] = train_inverse(p.Mt, p.Ct, p.Kt, dt, be, ga)
             Cs.append(sp.csr_matrix(p.Ct))
             Ks.append(sp.csr_matrix(p.Kt))
-        self.G = G
-        self.GT = np.ascontiguousarray(G.T)
         self.CK = sp.hstack([sp.block_diag(Cs), sp.block_diag(Ks)], format="csr")
         # wheels on the rail: slots (fixed count m per step)
         # (n_w, nt[, 4]) for the compiled loop: the crossing's own (computed once per crossing)
@@ -174,99 +195,62 @@ class Stepper:
         bd = p.bridge_dofs
         self.record = np.zeros(0, np.int64) if bd is None else np.asarray(bd, dtype=np.int64)
 
+    def _dense_inverse(self, Gb: NDArray | None = None) -> NDArray:
+        """The dense ``G = S0^-1`` (n x n): built at set-up for small models, on demand (the
+        NumPy reference loop) for large ones."""
+        if self._G is None:
+            n_tb, n = self.n_tb, self.n
+            G = np.zeros((n, n))
+            G[:n_tb, :n_tb] = base_inverse(self._base) if Gb is None else Gb
+            if self._lr is not None:
+                Y, H = self._lr[3:]
+                G[:n_tb, :n_tb] -= Y @ H @ Y.T
+            G[n_tb + 1:, n_tb + 1:] = self.Gt
+            self._G = G
+        return self._G
+
+    @property
+    def G(self) -> NDArray:
+        """Dense base inverse ``S0^-1`` (n x n; formed on first use for large models)."""
+        return self._dense_inverse()
+
+    @property
+    def GT(self) -> NDArray:
+        if self._GT is None:
+            self._GT = np.ascontiguousarray(self.G.T)
+        return self._GT
+
+    def contact_window(self) -> tuple[NDArray, NDArray, int]:
+        """``Gc, cidx, cw``: the track-bridge block of ``S0^-1`` between the DOFs that can be
+        under wheels at the same step (:func:`ttb.solvers._factor.contact_inverse`): what the
+        capacitance reads. ``cidx`` (n,) numbers the contact DOFs (-1: none); ``cw`` is the
+        widest spread of those numbers under the wheels of one step."""
+        if self._win is None:
+            it = self._interp
+            act = self.on[..., None] & (it.dofs >= 0)
+            used = np.unique(it.dofs[act]).astype(np.int64)
+            cidx = np.full(self.n, -1, dtype=np.int64)
+            cidx[used] = np.arange(used.size)
+            ci = cidx[np.where(act, it.dofs, used[0] if used.size else 0)]
+            hi = np.where(act, ci, -1).max(axis=(0, 2))
+            lo = np.where(act, ci, used.size).min(axis=(0, 2))
+            cw = int(max(0, (hi - lo).max())) if used.size else 0
+            if used.size == 0:
+                Gc = np.zeros((1, 1))
+            elif self.dense:
+                Gc = contact_inverse(self._base, used, cw, G=self.G[:self.n_tb, :self.n_tb])
+            else:
+                Gc = contact_inverse(self._base, used, cw,
+                                     lowrank=None if self._lr is None else self._lr[3:])
+            self._win = (np.ascontiguousarray(Gc), cidx, cw)
+        return self._win
+
     def _lowrank_args(self) -> tuple[NDArray, ...]:
         """``rows, U, D, Y, H`` of the constant low-rank damping term (empty: none)."""
         if self._lr is None:
             return (np.zeros(0, np.int64), np.zeros((0, 0)), np.zeros((0, 0)),
                     np.zeros((self.n_tb, 0)), np.zeros((0, 0)))
         return self._lr
-
-    # ------------------------------------------------------------------ chunk preparation
-    def _prepare(self, k0: int, k1: int, forces: NDArray | None) -> dict[str, Any]:
-        """Time-only data of steps ``k0..k1-1``: contact slots, weights, capacitance inverses."""
-        p = self.prob
-        ent = self.ent
-        ks = np.arange(k0, k1)
-        nc = ks.size
-        m = int(self.on[:, k0:k1].sum(axis=0).max())
-        out: dict[str, Any] = {"m": m}
-        if m == 0:
-            return out
-        dt, be, ga, V = p.dt, p.beta, p.gamma, p.speed
-        widx = self.first[ks][:, None] + np.arange(m)[None, :]  # (nc, m)
-        inside = widx < p.n_w
-        widx = np.where(inside, widx, 0)
-        mw, c1, k1c = self._mw[widx], self._c1[widx], self._k1[widx]  # (nc, m)
-        kk = ks[:, None]
-        mask = inside & self.on[widx, kk]
-        it = p.rail_interpolation(p.x_w[widx, kk])
-        mk = mask[..., None]
-        valid = mk & (it.dofs >= 0)
-        N = np.where(valid, it.N, 0.0)
-        Nx = np.where(valid, it.N_x, 0.0)
-        Nxx = np.where(valid, it.N_xx, 0.0)
-        D = np.full((nc, m, ent), self.dummy, dtype=np.int64)
-        D[:, :, :4] = np.where(valid, it.dofs, self.dummy)
-        if self.coupled:
-            D[:, :, 4:] = np.where(mk, self.trows[widx], self.dummy)
-            Tw = np.where(mk, self.tw[widx], 0.0)
-        # implicit contact weights (acceleration form, S = M + gamma dt C + beta dt^2 K)
-        zero = np.zeros_like(mw)
-        if self.mode == "coupled":
-            mw_i, c1_i, k1_i = mw, c1, k1c
-        elif self.mode == "added_mass":
-            mw_i, c1_i, k1_i = mw, zero, zero
-        else:
-            mw_i = c1_i = k1_i = zero
-        kap = (ga * dt * c1_i + be * dt**2 * k1_i)[..., None]
-        c1_e, k1_e = c1_i[..., None], k1_i[..., None]
-        mw_i, c1_i, k1_i = mw_i[..., None], c1_e, k1_e
-        w = kinematic_weights(N, Nx, Nxx, V)
-        Au, Av, Aa = contact_coefficients(w, mw_i, c1_i, k1_i)
-        Su, Sv, _ = contact_coefficients(w, 0.0, c1_i, k1_i)  # suspension part
-        R = Aa + ga * dt * Av + be * dt**2 * Au
-        nl = 2 if self.coupled else 1
-        coef = np.zeros((nc, nl, 3, m, ent))
-        Wsl = np.zeros((nc, nl, m, ent))
-        Esl = np.zeros((nc, nl, m, ent))
-        coef[:, 0, 0, :, :4], coef[:, 0, 1, :, :4], coef[:, 0, 2, :, :4] = -Av, -Au, -R
-        Wsl[:, 0, :, :4] = R
-        Esl[:, 0, :, :4] = N
-        if self.coupled:
-            Q = -(ga * dt * Sv + be * dt**2 * Su)
-            coef[:, 0, 0, :, 4:], coef[:, 0, 1, :, 4:] = c1_e * Tw, k1_e * Tw
-            coef[:, 0, 2, :, 4:] = kap * Tw
-            coef[:, 1, 0, :, :4], coef[:, 1, 1, :, :4] = Sv, Su
-            coef[:, 1, 2, :, :4] = -Q
-            Wsl[:, 0, :, 4:] = -kap * Tw
-            Wsl[:, 1, :, :4] = Q
-            Esl[:, 1, :, 4:] = Tw
-        # block-sparse per-step matrices: b = coefM @ gathered[v~, u~, y0], c = lambda @ EE
-        O, C3, I, A = np.meshgrid(np.arange(nl), np.arange(3), np.arange(m), np.arange(ent),
-                                  indexing="ij")
-        coefM = np.zeros((nc, nl * m, 3 * m * ent))
-        coefM[:, O * m + I, C3 * m * ent + I * ent + A] = coef
-        O2, I2, A2 = np.meshgrid(np.arange(nl), np.arange(m), np.arange(ent), indexing="ij")
-        EE = np.zeros((nc, nl * m, m * ent))
-        EE[:, O2 * m + I2, I2 * ent + A2] = Esl
-        Dm = D.reshape(nc, m * ent)
-        out.update(D=Dm, mask=mask, widx=widx, N=N, Nx=Nx, Nxx=Nxx, coefM=coefM, EE=EE)
-        bias = np.zeros((nc, nl * m))
-        if self.mode == "coupled":
-            firr = (p.W[widx] - mw * p.zdd_ir[widx, kk] - c1 * p.zd_ir[widx, kk]
-                    - k1c * p.z_ir[widx, kk])
-            bias[:, :m] = np.where(mask, firr, 0.0)
-        else:
-            bias[:, :m] = np.where(mask, forces[widx, kk], 0.0)
-        out["bias"] = bias
-        if self.mode != "force":
-            G6 = self.G[Dm[:, :, None], Dm[:, None, :]].reshape(nc, m, ent, m, ent)
-            # Cap[(o,i),(q,j)] = delta + sum_ab Wsl[o,i,a] G[i a, j b] E[q,j,b]
-            tmp = np.einsum("koia,kiajb->koijb", Wsl, G6, optimize=True)
-            cap = np.einsum("koijb,kqjb->koiqj", tmp, Esl, optimize=True)
-            cap = cap.reshape(nc, nl * m, nl * m) + np.eye(nl * m)[None]
-            out["capinv"] = np.linalg.inv(cap)
-        return out
 
     # ------------------------------------------------------------------ time loop
     def run(
@@ -294,7 +278,8 @@ class Stepper:
         engine : {"auto", "numba", "numpy"}
             ``"numba"``: the compiled loop of :mod:`ttb.solvers._kernel` (banded Cholesky
             base solve, contact terms formed inline); ``"numpy"``: the vectorised-chunk loop
-            below (reference, same arithmetic up to round-off). ``"auto"``: numba if importable.
+            of :mod:`ttb.solvers._numpy_loop` (reference, same arithmetic up to round-off).
+            ``"auto"``: numba if importable.
 
         Returns
         -------
@@ -305,7 +290,6 @@ class Stepper:
         p = self.prob
         nt = p.t.size
         n, n_tb, n_t = self.n, self.n_tb, self.n_t
-        dt, be, ga, V = p.dt, p.beta, p.gamma, p.speed
         if self.mode != "coupled":
             if forces is None or forces.shape != (p.n_w, nt):
                 raise ValueError(f"forces must have shape ({p.n_w}, {nt}) in mode {self.mode!r}")
@@ -324,77 +308,7 @@ class Stepper:
             engine = "numba" if _HAVE_NUMBA else "numpy"
         if engine == "numba":
             return self._run_numba(X, forces, record_kinematics, store_all, progress)
-        coefP = np.array([[0.0, 1.0, dt * (1 - ga)],
-                          [1.0, dt, dt**2 * (0.5 - be)]])
-        PY = np.zeros((3, n))  # predictors v~, u~ and the base solution y0
-        bu, bv = be * dt**2, ga * dt
-        Bn = -(self.CK.T @ self.G.T).T  # y0 = Bn @ [v~; u~] + G f_t
-        if self._lr is not None:  # the low-rank damping on v~: -G U D U^T
-            rows, U, D = self._lr[:3]
-            Bn[:, rows] -= (self.G[:, rows] @ U) @ D @ U.T
-        Bn = np.ascontiguousarray(Bn)
-        GtrT = np.ascontiguousarray(self.G[:, tr].T) if n_t else None
-        pd_all = self._probe_dofs()
-        rec = np.zeros((nt, 3, pd_all.size))
-        F = np.zeros((nt, p.n_w))
-        hist_t = np.zeros((nt, 3, n_t)) if n_t else None
-        hist_all = np.zeros((nt, 3, n)) if store_all else None
-        kin = np.zeros((3, nt, p.n_w)) if record_kinematics else None
-        rec[0] = X[:, pd_all]
-        if n_t:
-            hist_t[0] = X[:, tr]
-        if store_all:
-            hist_all[0] = X
-        a_new = np.zeros(n)
-        k = 1
-        while k < nt:
-            k_end = min(nt, k + _CHUNK)
-            ch = self._prepare(k, k_end, forces)
-            m = ch["m"]
-            gf = GtrT.T @ self.f_t[k:k_end].T if n_t else None  # (n, nc)
-            gf = np.ascontiguousarray(gf.T) if n_t else None
-            if m:
-                D, coefM, EE, bias = ch["D"], ch["coefM"], ch["EE"], ch["bias"]
-                capinv = ch.get("capinv")
-                widx, mask = ch["widx"], ch["mask"]
-            for i in range(k_end - k):
-                kk = k + i
-                np.dot(coefP, X, out=PY[:2])
-                np.dot(Bn, PY[:2].ravel(), out=PY[2])
-                if n_t:
-                    PY[2] += gf[i]
-                if m:
-                    b = coefM[i] @ PY[:, D[i]].ravel()
-                    b += bias[i]
-                    lam = capinv[i] @ b if capinv is not None else b
-                    np.dot(lam @ EE[i], self.GT[D[i]], out=a_new)
-                    a_new += PY[2]
-                    F[kk, widx[i]] = lam[:m] * mask[i]
-                else:
-                    a_new[:] = PY[2]
-                X[2] = a_new
-                X[0] = PY[1] + bu * a_new
-                X[1] = PY[0] + bv * a_new
-                rec[kk] = X[:, pd_all]
-                if n_t:
-                    hist_t[kk] = X[:, tr]
-                if store_all:
-                    hist_all[kk] = X
-                if record_kinematics and m:
-                    gx = X[:, D[i]].reshape(3, m, self.ent)[:, :, :4]
-                    kin[:, kk, widx[i]] = rail_kinematics(ch["N"][i], ch["Nx"][i],
-                                                          ch["Nxx"][i], V, *gx)
-            self._check(X, k_end - 1)
-            if progress is not None:
-                progress(k_end / nt)
-            k = k_end
-        if record_kinematics:
-            kin = np.where(self.on[None], kin.transpose(0, 2, 1), 0.0)
-        return {"probe_dofs": pd_all, "u": rec[:, 0], "v": rec[:, 1], "a": rec[:, 2],
-                "forces": F.T.copy(), "on": self.on, "interp": self._interp,
-                "train": None if hist_t is None else hist_t.transpose(1, 0, 2),
-                "all": None if hist_all is None else hist_all.transpose(1, 0, 2),
-                "kin": kin}
+        return run_numpy(self, X, forces, record_kinematics, store_all, progress)
 
     def _links_time_major(self) -> tuple[NDArray, ...]:
         """``on, dofs, N, N_x, N_xx`` in the compiled loop's time-major layout, made once per
@@ -422,7 +336,11 @@ class Stepper:
             mw_i = c1_i = k1_i = zero
         implicit = bool(np.any(mw_i != 0.0) or np.any(c1_i != 0.0) or np.any(k1_i != 0.0))
         t0 = n_tb + 1
-        Gt = np.ascontiguousarray(self.G[t0:, t0:]) if n_t else np.zeros((0, 0))
+        Gt = np.ascontiguousarray(self.Gt)
+        if implicit:
+            Gc, cidx, cw = self.contact_window()
+        else:  # no capacitance: nothing reads the window
+            Gc, cidx, cw = np.zeros((1, 1)), np.full(n, -1, dtype=np.int64), 0
         f_t = self.f_t if n_t else np.zeros((nt, 0))
         if self.mode == "coupled":
             bias0 = (p.W[:, None] - self._mw[:, None] * p.zdd_ir - self._c1[:, None] * p.zd_ir
@@ -449,12 +367,13 @@ class Stepper:
                          np.ascontiguousarray(k1_i, dtype=float), implicit,
                          CK.indptr.astype(np.int64), CK.indices.astype(np.int64),
                          CK.data.astype(float), self._ut, self._rdiag, self._ks, n_tb, Gt,
-                         *_row_ranges(Gt), t0, self.G,
+                         *_row_ranges(Gt), t0, self.G if self.dense else np.zeros((1, 1)),
+                         Gc, cidx, cw,
                          f_t, *self._links_time_major(), time_major(bias0), trows.astype(np.int64),
                          np.ascontiguousarray(tw, dtype=float), self.dummy,
                          pd_all.astype(np.int64), rec, F, hist_t,
                          store_all, hist_all, record_kinematics, kin,
-                         n_tb >= _BANDED_CORRECTION_DOFS, *self._lowrank_args())
+                         not self.dense, *self._lowrank_args())
         if bad >= 0:
             self._check(X, bad)
         if progress is not None:
