@@ -15,6 +15,12 @@ Measured (2 shared CPUs, load average 1.9; the goal is 10 spans in <= 8 s)::
         5   1118  15216      1.75    115.1      102.98            1.06
        10   1953  17786      3.70    208.2      106.60            1.10
 
+A second table times the stepper's set-up against the dense base inverse it no longer
+forms: per span count, the CPU time and memory of the dense ``S_b^-1`` (n x n, the baseline,
+computed here from the same factor) and of the contact window the capacitance reads
+(:func:`ttb.solvers._factor.contact_inverse`), for the full train and for one car, up to 40
+spans (the dense inverse is skipped beyond 20).
+
 Run: .venv/bin/python benchmarks/bench_viaduct.py [repeats]
 """
 
@@ -67,5 +73,43 @@ def main(repeats: int = 1) -> None:
               f"{per / base:>15.2f}")
 
 
+def _cpu(fn):
+    t = time.process_time()
+    out = fn()
+    return time.process_time() - t, out
+
+
+def setup_table() -> None:
+    """Set-up of the stepper's inverse: dense baseline against the contact window."""
+    from ttb.crossing_model import build_model_crossing
+    from ttb.solvers import _factor
+    from ttb.solvers.monolithic import Stepper
+
+    print("\nset-up of the base inverse (CPU s, MB): dense S_b^-1 (baseline) | contact window")
+    print(f"{'spans':>5} {'DOFs':>6} {'dense s':>8} {'dense MB':>9} {'train':>6} "
+          f"{'window s':>9} {'window MB':>10} {'cw':>5} {'x dense (s)':>11} {'x dense (MB)':>12}")
+    for n in (1, 2, 5, 10, 20, 40):
+        for cars in (8, 1):
+            m = viaduct(n)
+            if cars == 1:
+                m = dataclasses.replace(m, train=ttb.Train(list(m.train.vehicles[:1])))
+            st = Stepper(build_model_crossing(m, SPEED), "coupled")
+            n_tb = st.n_tb
+            if cars == 8 and n <= 20:
+                _factor._CACHE.clear()
+                t_d, G = _cpu(lambda st=st: _factor.base_inverse(st._base))
+                mb_d = G.nbytes / 2**20
+                del G
+            elif cars == 8:
+                t_d = mb_d = float("nan")
+            _factor._CACHE.clear()
+            st._win = None
+            t_w, (Gc, _, cw) = _cpu(st.contact_window)
+            mb_w = Gc.nbytes / 2**20
+            print(f"{n:>5} {n_tb:>6} {t_d:>8.3f} {mb_d:>9.1f} {cars:>6} {t_w:>9.3f} "
+                  f"{mb_w:>10.2f} {cw:>5} {t_w / t_d:>11.3f} {mb_w / mb_d:>12.4f}")
+
+
 if __name__ == "__main__":
     main(int(sys.argv[1]) if len(sys.argv) > 1 else 1)
+    setup_table()
