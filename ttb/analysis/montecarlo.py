@@ -160,6 +160,7 @@ def monte_carlo(
     progress: bool | Callable[[float], None] | None = None,
     executor: Executor | None = None,
     store: str | os.PathLike | None = None,
+    threads: int | None = None,
     **options: Any,
 ) -> MonteCarlo:
     """Run ``n_samples`` irregularity realisations at every speed and keep their measures.
@@ -190,6 +191,10 @@ def monte_carlo(
         Folder where every finished task writes its measures (one ``.npz`` per task, written
         atomically); a rerun reads the tasks found there instead of computing them, so an
         interrupted run resumes and a task retried after a lost worker is kept once.
+    threads : int, optional
+        Threads of each task's time loop (:func:`ttb.simulate.simulate_batch`): default one
+        per core in this process, 1 with an ``executor`` (its workers fill the cores). The
+        results do not depend on it.
     **options
         Options of :func:`ttb.simulate` (``dt``, ``t_end``, ...; monolithic interaction).
 
@@ -214,6 +219,10 @@ def monte_carlo(
     n_samples = check_int("n_samples", n_samples, 1, 100_000)
     seed = check_int("seed", seed, 0, 2**32 - 1)
     batch = check_int("batch", batch, 1, 4096)
+    if threads is not None:
+        threads = check_int("threads", threads, 1, 1024)
+    elif executor is not None:
+        threads = 1
     bands = tuple((float(lo), float(hi)) for lo, hi in bands)
     for lo, hi in bands:
         if not (0 <= lo < hi):
@@ -229,7 +238,7 @@ def monte_carlo(
              for i in range(speeds.size) for c0 in range(0, n_samples, batch)]
     args = [(params, float(speeds[i]), ch, bands, options,
              None if folder is None else str(folder / _task_name(params, speeds[i], ch,
-                                                                   bands, options)))
+                                                                   bands, options)), threads)
             for i, c0, ch in tasks]
     done = 0
 
@@ -264,7 +273,7 @@ def _task_name(params: Params | Model, speed: float, seeds: list[int], bands, op
 
 
 def _run_task(params: Params | Model, speed: float, seeds: list[int], bands, options,
-              path: str | None) -> dict[str, NDArray]:
+              path: str | None, threads: int | None = None) -> dict[str, NDArray]:
     """One (speed, batch of seeds) task: its measures, read from or written to ``path``."""
     if path is not None and os.path.exists(path):
         try:
@@ -275,7 +284,7 @@ def _run_task(params: Params | Model, speed: float, seeds: list[int], bands, opt
         except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
             pass  # damaged: recompute
         warnings.warn(f"monte_carlo: damaged task file {path} recomputed", stacklevel=2)
-    rs = simulate_batch(params, speed, seeds=seeds, **options)
+    rs = simulate_batch(params, speed, seeds=seeds, threads=threads, **options)
     ms = [measures_of(r, bands) for r in rs]
     out = {k: np.array([m[k] for m in ms]) for k in ms[0]}
     if path is not None:
