@@ -4,7 +4,10 @@ Rows, each timed in this run (wall clock and CPU time of this process):
 ``one simulate``        one monolithic crossing (the baseline of every ratio; best of 2);
 ``separate runs``       ``S`` crossings one after another (measured on 4, scaled to S);
 ``batched, batch=B``    :func:`ttb.simulate_batch` over the S seeds in batches of B, with the
-                        share of its phases (irregularity series, compiled loop, the rest).
+                        share of its phases (irregularity series, compiled loop, the rest);
+                        best of 2, as the baseline. The blocks of 32 realisations of a batch
+                        run side by side on the cores; ``1 thread`` repeats the largest batch
+                        on one core (its CPU time is the single-core cost).
 Goal: the 64 realisations in at most 4 one-simulate times.
 
 Run: .venv/bin/python benchmarks/bench_monte_carlo.py [S]
@@ -39,24 +42,27 @@ def main() -> None:
     w, c, _ = _time(lambda: [ttb.simulate(P, V, seed=s) for s in range(4)])
     rows = [("one simulate", one_w, one_c, ""), (f"separate runs (x{S})", w / 4 * S,
                                                   c / 4 * S, "")]
-    for B in (16, 32, 64):
-        if B > S:
-            continue
-        w, c, outs = _time(lambda B=B: [simulate_batch(P, V, seeds=list(range(i, min(S, i + B))))
-                                        for i in range(0, S, B)])
+    cases = [(B, None) for B in (16, 32, 64) if B <= S] + [(min(64, S), 1)]
+    for B, threads in cases:
+        def run(B=B, threads=threads):
+            return [simulate_batch(P, V, seeds=list(range(i, min(S, i + B))), threads=threads)
+                    for i in range(0, S, B)]
+
+        w, c, outs = min((_time(run) for _ in range(2)), key=lambda x: x[0])
         ph: dict[str, float] = {}
         for rs in outs:
             for k, v in rs[0].info["batch"]["phases"].items():
                 ph[k] = ph.get(k, 0.0) + v
         tot = sum(ph.values())
         share = ", ".join(f"{k} {100 * v / tot:.0f} %" for k, v in ph.items())
-        rows.append((f"batched, batch={B} ({S} seeds)", w, c, share))
+        name = f"batched, batch={B} ({S} seeds)" + (", 1 thread" if threads == 1 else "")
+        rows.append((name, w, c, share))
     print(f"{S} realisations, {V:.0f} km/h, l_re = {P.track.l_re} m, dt = {P.simulation.dt} s; "
           f"load average {load0:.2f} -> {os.getloadavg()[0]:.2f} (2 cores)")
-    print(f"{'case':32s} {'wall (s)':>9s} {'CPU (s)':>8s} {'x one (wall)':>13s} "
+    print(f"{'case':42s} {'wall (s)':>9s} {'CPU (s)':>8s} {'x one (wall)':>13s} "
           f"{'x one (CPU)':>12s}  phases (wall)")
     for name, w, c, share in rows:
-        print(f"{name:32s} {w:9.2f} {c:8.2f} {w / one_w:13.2f} {c / one_c:12.2f}  {share}")
+        print(f"{name:42s} {w:9.2f} {c:8.2f} {w / one_w:13.2f} {c / one_c:12.2f}  {share}")
 
 
 if __name__ == "__main__":
