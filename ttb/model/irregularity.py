@@ -53,6 +53,7 @@ __all__ = [
     "psd_variance",
     "IrregularityProfile",
     "generate_irregularity",
+    "irregularity_many",
     "wheel_irregularity",
     "wheel_irregularity_kinematics",
     "WheelSeries",
@@ -478,6 +479,28 @@ def wheel_series(p: IrregularityParams, seeds: Sequence[int], dt: float, nt: int
         out = np.asarray(_sum_series(n_k, coef, xg))
         values[s0:s0 + len(ch)] = out.reshape(len(ch), n_c, n_g)
     return WheelSeries(values=values, base=base, taps=taps, stride=r, error_bound=bound)
+
+
+def irregularity_many(p: IrregularityParams, seeds: Sequence[int], x: np.ndarray
+                      ) -> np.ndarray:
+    """``z(x)`` (m) of the realisations of several seeds at the same points ``x`` (Eq. 34),
+    (n_seeds, x.size): one product of the seeds' coefficients with ``exp(i n_k x)``.
+
+    Example
+    -------
+    >>> import numpy as np, ttb
+    >>> p = ttb.as_published_parameters().irregularity
+    >>> z = irregularity_many(p, [0, 5], np.array([0.0, 1.0]))
+    >>> bool(np.allclose(z[1], generate_irregularity(p, 5).z(np.array([0.0, 1.0]))))
+    True
+    """
+    x = np.atleast_1d(np.asarray(x, dtype=float))
+    profs = [generate_irregularity(p, seed=int(s)) for s in seeds]
+    if not profs:
+        return np.zeros((0, x.size))
+    C = np.stack([pr.amplitude * np.exp(1j * pr.phase) for pr in profs])  # (S, N)
+    arg = np.multiply.outer(profs[0].n_k, x)  # (N, n_x)
+    return C.real @ np.cos(arg) - C.imag @ np.sin(arg)
 
 
 def estimate_psd(profile_or_samples: IrregularityProfile | np.ndarray, dx: float,

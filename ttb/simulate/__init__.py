@@ -55,7 +55,7 @@ from ttb.crossing_model import (
     model_t_end,
     record_states,
 )
-from ttb.model.irregularity import generate_irregularity, wheel_series
+from ttb.model.irregularity import irregularity_many, wheel_series
 from ttb.model.system import Model
 from ttb.params import Params, recommended_parameters
 from ttb.simulate.options import (
@@ -297,7 +297,7 @@ def simulate_batch(
     combos, rows = load_combinations(prob)
     loads = wheel_series(irr, seeds, prob.dt, prob.t.size, float(prob.speed), x0, prob.offsets,
                          combos)
-    z0 = np.stack([generate_irregularity(irr, s).z(x0 - prob.offsets) for s in seeds])
+    z0 = irregularity_many(irr, seeds, x0 - prob.offsets)
     t2 = time.perf_counter()
     first = 0 if prob.body_dofs is None or prob.body_dofs[0] < 0 else int(prob.body_dofs[0])
     bodies = np.asarray([] if prob.body_dofs is None else prob.body_dofs, dtype=np.int64)
