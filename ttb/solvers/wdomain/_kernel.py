@@ -29,7 +29,12 @@ the 26 000 steps of the longest block. The moving added mass
 :mod:`ttb.solvers.wdomain.moving_mass`): ``y0 = S0^-1 r``, ``lambda = capinv (b - R y0)``,
 ``a = y0 + S0^-1 N^T lambda``; the step-only data (active wheels, weights, capacitance inverses)
 are prepared once per call, in parallel over the steps (:func:`prepare_contact`), and can be
-reused by a later call (:class:`Contact`).
+reused by a later call (:class:`Contact`). A constant low-rank damping term ``C_l = U D U^T``
+(the deck's modal damping, ``factor(..., lowrank=(rows, U, D))``) stays out of the banded
+factor: every solve ends with the Woodbury step ``x = y - Y H U^T y`` (``Y = S0^-1 U`` and the
+small ``H`` precomputed), and the standard form adds ``-C_l v~`` to the right-hand side (the
+incremental form has no damping term in it). Without the term the kernel is compiled without
+it (``lowrank=None``).
 
 Layout
 ------
@@ -983,7 +988,13 @@ def run_block(cols, starts, nb, Ws, T, scheme, program, forcing, points, loads, 
     ``pptr, pidx, pw``) into ``out_p`` (P, 3, S, 2 nrec); kinematics component ``c`` into
     ``K64``/``K32`` (nk, n_w, S, 2 nrec) at slot ``kslot[c]`` (-1: not stored), their ICWT into
     ``out_ki`` (3, n_w, nrec) if ``kin_icwt``. Streamed ICWT (weights ``iw`` (S, 2)) at
-    ``idofs`` into this block's ``out_i`` (3, k, nb), every step. Returns ``(step, column)`` of
+    ``idofs`` into this block's ``out_i`` (3, k, nb), every step. Low-rank damping term
+    ``U D U^T`` on ``rows`` (``Ut = U^T``, ``Y = S0^-1 U``, ``H``, see :func:`factor`), or
+    ``lowrank=None`` (a separately compiled version without it, as fast as before the term
+    existed): after the banded solve the Woodbury step ``x = y - Y H U^T y`` precedes the
+    corrector, the standard form adds ``-U D U^T v~`` to the right-hand side, and with the
+    moving mass ``y0`` and the correction ``S0^-1 N^T lambda`` each get that step (the second
+    from ``U^T S0^-1 N^T lambda = (N Y)^T lambda``). Returns ``(step, column)`` of
     the first blow-up (non-finite ``a`` or ``|u| >= thr``), ``(-2, k)`` / ``(-3, k)`` if a
     forcing / point-force value read for the tile from step ``k`` is not finite, else
     ``(-1, -1)``.
@@ -996,7 +1007,15 @@ def run_block(cols, starts, nb, Ws, T, scheme, program, forcing, points, loads, 
     rec0, pptr, pidx, pw, out_p = probes
     kslot, K64, K32, k32, kin_icwt, out_ki = kin
     iw, idofs, out_i = icwt
-    r_lr, lr_rows, lr_Ut, lr_D, lr_Y, lr_H = lowrank
+    if lowrank is None:  # pruned at compile time: no trace of the term in this version
+        r_lr = 0
+        lr_rows = np.zeros(0, dtype=np.int64)
+        lr_Ut = np.zeros((0, 0))
+        lr_D = np.zeros((0, 0))
+        lr_Y = np.zeros((0, 0))
+        lr_H = np.zeros((0, 0))
+    else:
+        r_lr, lr_rows, lr_Ut, lr_D, lr_Y, lr_H = lowrank
     lr = r_lr > 0
     nr = lr_rows.size
     lr_hist = lr and not incr  # the standard form carries -C_l v~ (the incremental form no C)
@@ -1752,7 +1771,8 @@ def run_columns(fac: Factor, dt: float, beta: float, gamma: float, *, S: int, nb
     forc = Forcing(frow, fnext, F64, F32, f32)
     points = Points(bool(implicit), int(n_w), mk, wid, D, N, Nx, Nxx, R, Av, Au, cap, dmin)
     loads = Loads(has_q, Q64, Q32, q32)
-    lowrank = LowRank(fac.rank, fac.lr_rows, fac.lr_Ut, fac.lr_D, fac.lr_Y, fac.lr_H)
+    lowrank = (LowRank(fac.rank, fac.lr_rows, fac.lr_Ut, fac.lr_D, fac.lr_Y, fac.lr_H)
+               if fac.rank else None)  # None: the compiled version without the term
     out_p64 = out_p.view(np.float64)
 
     def run(ib: int):
