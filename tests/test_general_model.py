@@ -319,10 +319,9 @@ def test_bad_input_names_the_parameter():
                      speed_kmh=200.0)
     with pytest.raises(ValueError, match=r"x=21\.0 m must lie on the bridge"):
         r.bridge_disp(21.0)
-    modal = dataclasses.replace(_model([SPAN, SPAN], ttb.Train([ttb.SprungMass(1e4, 1e6)])),
-                                damping="modal")
-    with pytest.raises(ValueError, match=r"method='cwt'.*Model.damping='modal'"):
-        ttb.simulate(modal, speed_kmh=100.0, method="cwt")
+    with pytest.raises(ValueError, match=r"Model.damping='viscous' must be one of"):
+        dataclasses.replace(_model([SPAN, SPAN], ttb.Train([ttb.SprungMass(1e4, 1e6)])),
+                            damping="viscous")
 
 
 def test_deck_matrices_are_banded_and_symmetric():
