@@ -112,8 +112,8 @@ def simulate(
         :func:`ttb.as_published_parameters`. A :class:`ttb.Model` describes any bridge and
         train (with the paper's track or without track); the paper's kind of model (a track
         over one span under identical cars, e.g. :func:`ttb.paper_model`) runs exactly as its
-        :class:`ttb.Params`; every method runs any other model (``"cwt"`` with the banded
-        damping of ``damping="rayleigh"`` or ``"stiffness"`` only).
+        :class:`ttb.Params`; every method runs any other model, with any ``damping`` (the
+        modal term of ``damping="modal"`` also in the wavelet domain of ``"cwt"``).
     speed_kmh : float
         Train speed (km/h), in (0, 1000].
     method : {"monolithic", "iteration", "cwt"}
