@@ -43,8 +43,9 @@ motion under the wheels in the intersystem iteration of Fig. 4, starting from a 
 
 Any model: nothing here depends on the layout of the crossing. The track-bridge is any LTI
 system along b (the paper's track over any chain of spans, or the deck alone with the wheels on
-it), the train any block of vehicles with a projector ``T`` whose columns have any number of
-non-zeros, and ``m_w, c_1, k_1`` are per wheel (the paper coupling's moving added mass too).
+it; any deck damping, the modal term of ``damping="modal"`` carried by Woodbury on the banded
+factor), the train any block of vehicles with a projector ``T`` whose columns have any number
+of non-zeros, and ``m_w, c_1, k_1`` are per wheel (the paper coupling's moving added mass too).
 
 The integration along b starts from rest, so every wheel must be off the rail at ``t = 0``, or
 stand where it loads no DOF (the first axle on the first support of a deck without track)
