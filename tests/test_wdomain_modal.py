@@ -213,6 +213,8 @@ def test_bad_low_rank_term_is_refused(system):
     with pytest.raises(ValueError, match=r"damping_lowrank rows must be distinct DOFs in "
                                          r"\[0, 30\)"):
         integrate(M, C, K, DT, damping_lowrank=(rows + 10, U, D), **kw)
+    with pytest.raises(ValueError, match="damping_lowrank D must be symmetric"):
+        integrate(M, C, K, DT, damping_lowrank=(rows, U, D + np.triu(np.ones_like(D), 1)), **kw)
 
 
 # ------------------------------------------------------------------------------------------

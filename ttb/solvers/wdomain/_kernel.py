@@ -219,6 +219,8 @@ def _lowrank_data(cb: NDArray, n: int, lowrank, dt: float, gamma: float
         raise ValueError(f"damping_lowrank rows must be distinct DOFs in [0, {n})")
     if not (np.all(np.isfinite(U)) and np.all(np.isfinite(D))):
         raise ValueError("damping_lowrank U and D must be finite")
+    if np.abs(D - D.T).max(initial=0.0) > 1e-12 * np.abs(D).max(initial=0.0):
+        raise ValueError("damping_lowrank D must be symmetric (the damping matrix is)")
     Uf = np.zeros((n, r))
     Uf[rows] = U
     Y = np.ascontiguousarray(cho_solve_banded((cb, False), Uf))
