@@ -350,6 +350,41 @@ def contact_key(fac: Factor, dt, beta, gamma, V, m_w, n_w, nb) -> tuple:
             int(n_w), int(nb))
 
 
+def _contact_window(fac: Factor, dofs: NDArray, used: NDArray, cidx: NDArray
+                    ) -> tuple[NDArray, int]:
+    """``S^-1`` between the contact DOFs that can be under wheels at the same step:
+    ``Gc[c, o] = (S^-1 e_{used[c]})[used[c + o - cw]]`` (``cw`` the widest spread of the
+    contact numbers of one step), from banded solves of blocks of columns: ``n_c (2 cw + 1)``
+    numbers, no ``n x n_c`` array. ``S^-1 = S0^-1 - Y H Y^T`` with the low-rank damping."""
+    act = dofs >= 0
+    ci = np.where(act, cidx[np.where(act, dofs, used[0])], 0)
+    hi = np.where(act, ci, -1).max(axis=(0, 2))
+    lo = np.where(act, ci, used.size).min(axis=(0, 2))
+    on = act.any(axis=(0, 2))
+    cw = int((hi - lo)[on].max()) if on.any() else 0
+    nc, n = used.size, fac.n
+    off = np.arange(-cw, cw + 1)
+    Gc = np.zeros((nc, 2 * cw + 1))
+    blk = max(1, min(nc, 2**22 // max(n, 1)))  # columns solved together (~32 MB)
+    for c0 in range(0, nc, blk):
+        c = np.arange(c0, min(nc, c0 + blk))
+        E = np.zeros((n, c.size))
+        E[used[c], np.arange(c.size)] = 1.0
+        X = cho_solve_banded((fac.cb, False), E)
+        c2 = c[:, None] + off[None, :]
+        ok = (c2 >= 0) & (c2 < nc)
+        rows = used[np.clip(c2, 0, nc - 1)]
+        Gc[c] = np.where(ok, X[rows, np.arange(c.size)[:, None]], 0.0)
+    if fac.rank:  # S^-1 = S0^-1 - Y H Y^T (the low-rank damping term)
+        Yu = fac.lr_Y[used]
+        Zu = Yu @ fac.lr_H.T  # row c: H Y[used[c]]
+        for o in range(2 * cw + 1):  # one diagonal of the window at a time
+            a, b = max(0, cw - o), min(nc, nc + cw - o)
+            if a < b:
+                Gc[a:b, o] -= np.einsum("cr,cr->c", Zu[a:b], Yu[a + o - cw:b + o - cw])
+    return np.ascontiguousarray(Gc), cw
+
+
 def prepare_contact(fac: Factor, dofs, N, Nx, Nxx, dt, beta, gamma, V, m_w) -> Contact:
     """Active wheels per step, their interpolation, Woodbury rows and capacitance inverses.
 
@@ -364,14 +399,9 @@ def prepare_contact(fac: Factor, dofs, N, Nx, Nxx, dt, beta, gamma, V, m_w) -> C
     cidx = np.zeros(n, dtype=np.int64)
     cidx[used] = np.arange(used.size)
     if implicit and used.size:
-        E = np.zeros((n, used.size))
-        E[used, np.arange(used.size)] = 1.0
-        Gc = cho_solve_banded((fac.cb, False), E)
-        if fac.rank:  # S^-1 = S0^-1 - Y H Y^T (the low-rank damping term)
-            Gc -= fac.lr_Y @ (fac.lr_H @ fac.lr_Y[used].T)
-        Gc = np.ascontiguousarray(Gc)
+        Gc, cw = _contact_window(fac, dofs, used, cidx)
     else:
-        Gc = np.zeros((n, 1))
+        Gc, cw = np.zeros((1, 1)), 0
     mk = _count_active(dofs)
     mx = max(1, int(mk.max())) if mk.size else 1
     wid = np.zeros((nb, mx), dtype=np.int64)
@@ -380,7 +410,7 @@ def prepare_contact(fac: Factor, dofs, N, Nx, Nxx, dt, beta, gamma, V, m_w) -> C
     capinv = np.zeros((nb if implicit else 1, mx, mx))
     dmin = np.full(nb, n, dtype=np.int64)
     args = (dofs, np.ascontiguousarray(N, dtype=float), np.ascontiguousarray(Nx, dtype=float),
-            np.ascontiguousarray(Nxx, dtype=float), Gc, cidx, float(dt), float(beta),
+            np.ascontiguousarray(Nxx, dtype=float), Gc, cidx, int(cw), float(dt), float(beta),
             float(gamma), float(V), mw, implicit, wid, D, W, capinv, dmin)
     # plain threads over step ranges (nogil), not numba's parallel layer: safe when the
     # integrators themselves are called from several threads
@@ -411,13 +441,14 @@ def _count_active(dofs):
 
 
 @njit(cache=True, nogil=True)
-def _contact_data(k_lo, k_hi, dofs, Nw, Nxw, Nxxw, Gc, cidx, dt, beta, gamma, V, mw_w, implicit,
-                  wid, D, W, capinv, dmin):
+def _contact_data(k_lo, k_hi, dofs, Nw, Nxw, Nxxw, Gc, cidx, cw, dt, beta, gamma, V, mw_w,
+                  implicit, wid, D, W, capinv, dmin):
     """Steps ``k_lo .. k_hi - 1``: wid, D, weights ``W = (N, Nx, Nxx, R, Av, Au)``, capinv, dmin.
 
     An entry without DOF is redirected to a valid DOF of the same wheel with zero weights.
-    ``capinv[k] = (I + R G N^T)^-1`` with ``G = S0^-1`` at the contact DOFs (``implicit``: some
-    ``mw_w[j] > 0``; ``mw_w`` (n_w,) the added mass of each wheel).
+    ``capinv[k] = (I + R G N^T)^-1`` with ``G = S0^-1`` at the contact DOFs, read from the
+    window ``Gc, cidx, cw`` of :func:`_contact_window` (``implicit``: some ``mw_w[j] > 0``;
+    ``mw_w`` (n_w,) the added mass of each wheel).
     """
     n_w = dofs.shape[0]
     N, Nx, Nxx, R, Av, Au = W[0], W[1], W[2], W[3], W[4], W[5]
@@ -465,7 +496,7 @@ def _contact_data(k_lo, k_hi, dofs, Nw, Nxw, Nxxw, Gc, cidx, dt, beta, gamma, V,
                         if ra != 0.0:
                             da = cidx[D[k, i, a]]
                             for b in range(4):
-                                s += ra * Gc[D[k, j, b], da] * N[k, j, b]
+                                s += ra * Gc[da, cidx[D[k, j, b]] - da + cw] * N[k, j, b]
                     cap[i, j] = s + (1.0 if i == j else 0.0)
             capinv[k, :m, :m] = np.linalg.inv(cap)
 
