@@ -1040,7 +1040,7 @@ def run_block(cols, starts, nb, Ws, T, scheme, program, forcing, points, loads, 
     rec0, pptr, pidx, pw, out_p = probes
     kslot, K64, K32, k32, kin_icwt, out_ki = kin
     iw, idofs, out_i = icwt
-    if lowrank is None:  # pruned at compile time: no trace of the term in this version
+    if lowrank is None:  # no term (a caller of its own): pruned at compile time
         r_lr = 0
         lr_rows = np.zeros(0, dtype=np.int64)
         lr_Ut = np.zeros((0, 0))
@@ -1804,8 +1804,9 @@ def run_columns(fac: Factor, dt: float, beta: float, gamma: float, *, S: int, nb
     forc = Forcing(frow, fnext, F64, F32, f32)
     points = Points(bool(implicit), int(n_w), mk, wid, D, N, Nx, Nxx, R, Av, Au, cap, dmin)
     loads = Loads(has_q, Q64, Q32, q32)
-    lowrank = (LowRank(fac.rank, fac.lr_rows, fac.lr_Ut, fac.lr_D, fac.lr_Y, fac.lr_H)
-               if fac.rank else None)  # None: the compiled version without the term
+    # always the same types (rank 0: empty arrays): one compiled version, the term's passes
+    # skipped at run time when there is none
+    lowrank = LowRank(fac.rank, fac.lr_rows, fac.lr_Ut, fac.lr_D, fac.lr_Y, fac.lr_H)
     out_p64 = out_p.view(np.float64)
 
     def run(ib: int):
