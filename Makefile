@@ -137,11 +137,20 @@ html-strict: setup
 # ---------------------------------------------------------------------------------------------
 # Tests
 # ---------------------------------------------------------------------------------------------
+# The install check (a fresh venv, one compile of every loop) runs on the second core while
+# nbval and the book build run on the first; its log is printed when it is waited for.
 test: setup chromium
 	@t0=$$(date +%s); step() { local s=$$(date +%s); $(MAKE) "$$1"; \
 	  echo "== $$1 done in $$(( $$(date +%s) - s )) s"; }; \
-	  step lint; step pytest; step toc-check; step nbval; step html-strict; step browser-check; \
-	  step install-check; \
+	  step lint; step pytest; step toc-check; \
+	  mkdir -p _build; ic_t0=$$(date +%s); \
+	  ( $(MAKE) install-check > _build/install-check.log 2>&1; \
+	    echo "== install-check done in $$(( $$(date +%s) - ic_t0 )) s (alongside)" \
+	      >> _build/install-check.log ) & ic=$$!; \
+	  trap 'kill $$ic 2>/dev/null || true' EXIT; \
+	  step nbval; step html-strict; step browser-check; \
+	  rc=0; wait $$ic || rc=$$?; trap - EXIT; cat _build/install-check.log; \
+	  if [ $$rc -ne 0 ]; then echo "error: install-check failed" >&2; exit $$rc; fi; \
 	  echo "== make test: all steps passed in $$(( $$(date +%s) - t0 )) s"
 
 # The notebooks' code is linted through their py:percent twins (toc-check keeps the pairs in
