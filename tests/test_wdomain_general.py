@@ -14,6 +14,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from wdomain_reference import car, compare_cwt, rel
 
 import ttb
 from ttb.crossing_model import build_model_crossing
@@ -26,21 +27,13 @@ EI, MASS = 1.0e10, 1.2e4
 BANK = dict(freq_range=(4.0, 60.0))
 
 
-def _rel(a, b) -> float:
-    return float(np.linalg.norm(a - b) / np.linalg.norm(b))
-
-
-def _car(**kw) -> ttb.Car:
-    return ttb.Car(dataclasses.replace(ttb.VehicleParams(), n_v=1, **kw))
-
-
 def _track_model(continuous: bool = False) -> ttb.Model:
     """Two 10 m spans under the paper's track (2 m rail elements, 5 m of approach track on
     either side) and two different cars."""
     span = ttb.Span(length=10.0, EI=EI, mass=MASS, damping=0.02, n_elements=4)
     bridge = ttb.Bridge(spans=[span, span], approach=5.0, continuous=continuous)
     track = dataclasses.replace(ttb.TrackParams(), l_r=30.0, l_re=2.0)
-    train = ttb.Train([_car(), _car(m_c=5.5e4, m_w=1.6e3, k_1=1.4e6, c_1=3.0e4, d_2=7.5, l_v=20.0)])
+    train = ttb.Train([car(), car(m_c=5.5e4, m_w=1.6e3, k_1=1.4e6, c_1=3.0e4, d_2=7.5, l_v=20.0)])
     return ttb.Model(bridge=bridge, train=train, track=track, irregularity=None,
                      simulation=ttb.SimulationParams(t_after=0.3))
 
@@ -54,20 +47,7 @@ def _deck_model(train: ttb.Train, continuous: bool = True, **sim) -> ttb.Model:
 
 
 MIXED = ttb.Train([ttb.SprungMass(mass=1.5e4, stiffness=3e6, damping=2e4, unsprung_mass=1e3),
-                   _car(), ttb.MovingForce(1e5)], gaps=[2.0, 1.0])
-
-
-def _compare(model, speed_kmh, xs, vehicles, **cwt):
-    mono = ttb.simulate(model, speed_kmh)
-    r = ttb.simulate(model, speed_kmh, method="cwt", **cwt)
-    err = {}
-    for x in xs:
-        err[f"disp@{x:g}"] = _rel(r.bridge_disp(x), mono.bridge_disp(x))
-        err[f"acc@{x:g}"] = _rel(r.bridge_acc(x), mono.bridge_acc(x))
-    for i in vehicles:
-        err[f"vehicle{i}"] = _rel(r.vehicle_acc(i), mono.vehicle_acc(i))
-    err["wheel_force"] = _rel(r["wheel_rail_force"], mono["wheel_rail_force"])
-    return mono, r, err
+                   car(), ttb.MovingForce(1e5)], gaps=[2.0, 1.0])
 
 
 # ------------------------------------------------------------------------------------------
@@ -76,11 +56,11 @@ def _compare(model, speed_kmh, xs, vehicles, **cwt):
 def test_exact_coupling_on_a_two_span_viaduct_is_the_monolithic_answer():
     model = _track_model()
     assert model.as_params() is None  # the general assembly, not the paper's
-    mono, r, err = _compare(model, 300.0, (5.0, 15.0), (0, 1), freq_range=(5.0, 50.0))
+    mono, r, err = compare_cwt(model, 300.0, (5.0, 15.0), (0, 1), freq_range=(5.0, 50.0))
     for k, v in err.items():  # measured: 1e-7 to 7e-6
         assert v < 1e-4, (k, v)
     assert r.info["converged"] and r.info["coupling"] == "exact"
-    assert _rel(r["rail_mid_acc"], mono["rail_mid_acc"]) < 1e-4
+    assert rel(r["rail_mid_acc"], mono["rail_mid_acc"]) < 1e-4
     # the second car is heavier: its wheel forces are not the first car's
     F = r["wheel_rail_force"]
     assert F[4:].max() > 1.1 * F[:4].max()
@@ -93,7 +73,7 @@ def test_exact_coupling_on_a_two_span_viaduct_is_the_monolithic_answer():
 # ------------------------------------------------------------------------------------------
 def test_exact_coupling_on_a_deck_under_a_mixed_train_is_the_monolithic_answer():
     model = _deck_model(MIXED)
-    mono, r, err = _compare(model, 150.0, (5.0, 15.0), (0, 1), **BANK)
+    mono, r, err = compare_cwt(model, 150.0, (5.0, 15.0), (0, 1), **BANK)
     for k, v in err.items():  # measured: 1e-7 to 7e-6
         assert v < 1e-4, (k, v)
     # the first axle stands on the first support at t = 0 (no lead-in without track)
@@ -107,7 +87,7 @@ def test_exact_coupling_under_sprung_masses_only_on_simply_supported_spans():
     # independent one-DOF vehicles: the train's S0 is diagonal (no band at all)
     train = ttb.Train([ttb.SprungMass(mass=2e4, stiffness=2e6, damping=1e4, unsprung_mass=1e3),
                        ttb.SprungMass(mass=1e4, stiffness=1e6)], gaps=5.0)
-    mono, r, err = _compare(_deck_model(train, continuous=False), 150.0, (5.0, 15.0), (0, 1),
+    mono, r, err = compare_cwt(_deck_model(train, continuous=False), 150.0, (5.0, 15.0), (0, 1),
                             **BANK)
     for k, v in err.items():  # measured: 1e-7 to 4e-6
         assert v < 1e-4, (k, v)
@@ -118,7 +98,7 @@ def test_a_smooth_crossing_without_unsprung_mass_converges():
     # carries the static load only; the change of the wheel force is measured against the
     # first iterate with a dynamic force
     train = ttb.Train([ttb.SprungMass(mass=5000.0, stiffness=1.0e6)])
-    mono, r, err = _compare(_deck_model(train, continuous=False), 120.0, (5.0, 15.0), (0,),
+    mono, r, err = compare_cwt(_deck_model(train, continuous=False), 120.0, (5.0, 15.0), (0,),
                             **BANK)
     h = r.info["residual_history"]
     assert r.info["converged"] and h[0] == pytest.approx(1.0) and h[-1] < 1e-4
@@ -173,12 +153,12 @@ def test_paper_coupling_on_a_deck_under_a_mixed_train():
     assert r.info["coupling"] == "paper" and r.info["converged"]
     assert "moving added mass" in r.info["inertia_treatment"]
     for x in (5.0, 15.0):  # measured: 1e-7 (deflection), 1e-6 (acceleration)
-        assert _rel(r.bridge_disp(x), mono.bridge_disp(x)) < 1e-4
-        assert _rel(r.bridge_acc(x), mono.bridge_acc(x)) < 1e-4
-    assert _rel(r.vehicle_acc(1), mono.vehicle_acc(1)) < 1e-4
+        assert rel(r.bridge_disp(x), mono.bridge_disp(x)) < 1e-4
+        assert rel(r.bridge_acc(x), mono.bridge_acc(x)) < 1e-4
+    assert rel(r.vehicle_acc(1), mono.vehicle_acc(1)) < 1e-4
     bare = ttb.simulate(model, 150.0, method="cwt", coupling="paper", criterion="paper_energy",
                         **BANK)
-    assert _rel(bare.bridge_disp(5.0), mono.bridge_disp(5.0)) > 0.3
+    assert rel(bare.bridge_disp(5.0), mono.bridge_disp(5.0)) > 0.3
 
 
 # ------------------------------------------------------------------------------------------
@@ -209,9 +189,9 @@ def test_modal_deck_damping_is_carried_by_the_along_b_integration():
     # the modal term is low-rank on the banded C: the along-b integration carries it by
     # Woodbury, so the exact coupling is again the monolithic answer with the same damping
     model = dataclasses.replace(_deck_model(MIXED), damping="modal")
-    mono, r, err = _compare(model, 150.0, (5.0, 15.0), (0, 1), **BANK)
+    mono, r, err = compare_cwt(model, 150.0, (5.0, 15.0), (0, 1), **BANK)
     for k, v in err.items():  # measured: 1e-8 to 1e-6
         assert v < 1e-4, (k, v)
     # ... and not the Rayleigh-damped one
     ray = ttb.simulate(dataclasses.replace(model, damping="rayleigh"), 150.0)
-    assert _rel(r.bridge_acc(15.0), ray.bridge_acc(15.0)) > 100 * err["acc@15"]
+    assert rel(r.bridge_acc(15.0), ray.bridge_acc(15.0)) > 100 * err["acc@15"]

@@ -5,7 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import scipy.sparse as sp
+from wdomain_reference import (
+    columnwise_newmark,
+    moving_load_case,
+    moving_points,
+    random_system,
+)
 
 from ttb.errors import InstabilityError
 from ttb.solvers.wdomain._kernel import lane_width
@@ -15,21 +20,10 @@ from ttb.solvers.wdomain.moving_mass import integrate_moving_mass
 DT, BETA, GAMMA = 1e-3, 0.25, 0.5
 
 
-def _banded_spd(rng, n, bw, scale, shift):
-    B = sp.diags([rng.uniform(0.2, 1.0, n - d) for d in range(bw + 1)],
-                 [-d for d in range(bw + 1)], format="csr")
-    return (scale * (B @ B.T) + shift * sp.eye(n)).tocsr()
-
-
 @pytest.fixture(scope="module")
 def system():
     """Random banded SPD system, n = 30, half-bandwidth 3 (mass, damping, stiffness)."""
-    rng = np.random.default_rng(7)
-    n = 30
-    M = _banded_spd(rng, n, 1, 1.0, 1.0)
-    K = _banded_spd(rng, n, 3, 4e5, 1e5)
-    C = (0.2 * M + 1e-4 * K + _banded_spd(rng, n, 2, 5.0, 0.0)).tocsr()
-    return M, C, K
+    return random_system(np.random.default_rng(7))
 
 
 def _rand_c(rng, shape):
@@ -37,51 +31,11 @@ def _rand_c(rng, shape):
 
 
 def _points(rng, n, n_w, nb, dof_lo=4):
-    """Moving points: 4 consecutive DOFs per point, some steps off (dof -1), smooth weights."""
-    k = np.arange(nb)
-    first = (dof_lo + (k[None, :] // 40 + 3 * np.arange(n_w)[:, None]) % (n - dof_lo - 4))
-    dofs = first[..., None] + np.arange(4)[None, None, :]
-    phase = (k[None, :] % 40) / 40.0
-    N = np.stack([1 - phase, phase, 0.3 * phase * (1 - phase), -0.2 * phase * (1 - phase)], -1)
-    Nx = np.gradient(N, axis=1) / 0.1
-    Nxx = np.gradient(Nx, axis=1) / 0.1
-    off = (k[None, :] + 17 * np.arange(n_w)[:, None]) % 90 < 15  # point off the rail
-    dofs = np.where(off[..., None], -1, dofs)
-    z = np.where(off[..., None], 0.0, 1.0)
-    return dofs.astype(np.int64), N * z, Nx * z, Nxx * z
+    return moving_points(n, n_w, nb, dof_lo)
 
 
 def _reference(M, C, K, F, start, point=None, Q=None, m_w=0.0, V=0.0, beta=BETA, gamma=GAMMA):
-    """Column-by-column Newmark (dense complex solves), the moving mass in the matrices."""
-    M, C, K = (A.toarray() for A in (M, C, K))
-    n, S, nb = M.shape[0], F.shape[1], F.shape[2]
-    X = np.zeros((3, n, S, nb), complex)
-    for s in range(S):
-        u = np.zeros(n, complex)
-        v = np.zeros(n, complex)
-        a = np.zeros(n, complex)
-        for k in range(start[s], nb):
-            Mk, Ck, Kk, f = M.copy(), C.copy(), K.copy(), F[:, s, k].copy()
-            if point is not None:
-                dofs, N, Nx, Nxx = point
-                for j in range(dofs.shape[0]):
-                    ok = dofs[j, k] >= 0
-                    if not ok.any():
-                        continue
-                    d = dofs[j, k][ok]
-                    n_, nx, nxx = N[j, k][ok], Nx[j, k][ok], Nxx[j, k][ok]
-                    Mk[np.ix_(d, d)] += m_w * np.outer(n_, n_)
-                    Ck[np.ix_(d, d)] += 2 * V * m_w * np.outer(n_, nx)
-                    Kk[np.ix_(d, d)] += V * V * m_w * np.outer(n_, nxx)
-                    if Q is not None:
-                        f[d] += n_ * Q[j, s, k]
-            zu = u + DT * v + (0.5 - beta) * DT**2 * a
-            zv = v + (1 - gamma) * DT * a
-            a = np.linalg.solve(Mk + gamma * DT * Ck + beta * DT**2 * Kk, f - Ck @ zv - Kk @ zu)
-            u = zu + beta * DT**2 * a
-            v = zv + gamma * DT * a
-            X[:, :, s, k] = u, v, a
-    return X
+    return columnwise_newmark(M, C, K, F, start, DT, beta, gamma, point, Q, m_w, V)
 
 
 def _rel(a, b):
@@ -152,15 +106,9 @@ def test_group_start_of_integrate(case):
 
 def test_moving_loads_and_moving_mass_equal_reference(system):
     M, C, K = system
-    rng = np.random.default_rng(13)
-    n, S, nb, n_w = M.shape[0], 5, 150, 3
-    point = _points(rng, n, n_w, nb)
-    Q = _rand_c(rng, (n_w, S, nb)) * 1e3
-    fd = np.array([1, 20])
-    F = _rand_c(rng, (fd.size, S, nb)) * 1e2
-    start = np.array([0, 10, 10, 33, 70])
-    Fd = np.zeros((n, S, nb), complex)
-    np.add.at(Fd, fd, F)
+    n = M.shape[0]
+    point, Q, fd, F, Fd, start = moving_load_case(n)
+    nb = Fd.shape[2]
     V, m_w = 40.0, 3.0
     for mass in (0.0, m_w):
         ref = _reference(M, C, K, Fd, start, point=point, Q=Q, m_w=mass, V=V)

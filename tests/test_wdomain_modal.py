@@ -15,7 +15,15 @@ import dataclasses
 
 import numpy as np
 import pytest
-import scipy.sparse as sp
+from wdomain_reference import (
+    car,
+    columnwise_newmark,
+    compare_cwt,
+    moving_load_case,
+    moving_points,
+    random_system,
+    rel,
+)
 
 import ttb
 from ttb.crossing_model import build_model_crossing
@@ -32,10 +40,6 @@ EI, MASS = 1.0e10, 1.2e4
 BANK = dict(freq_range=(4.0, 60.0))
 
 
-def _rel(a, b) -> float:
-    return float(np.linalg.norm(a - b) / np.linalg.norm(b))
-
-
 def _maxrel(a, b) -> float:
     return float(np.abs(a - b).max() / np.abs(b).max())
 
@@ -47,67 +51,19 @@ def _rand_c(rng, shape):
 # ------------------------------------------------------------------------------------------
 # the engine: a random banded system with a low-rank damping term
 # ------------------------------------------------------------------------------------------
-def _banded_spd(rng, n, bw, scale, shift):
-    B = sp.diags([rng.uniform(0.2, 1.0, n - d) for d in range(bw + 1)],
-                 [-d for d in range(bw + 1)], format="csr")
-    return (scale * (B @ B.T) + shift * sp.eye(n)).tocsr()
-
-
 @pytest.fixture(scope="module")
 def system():
     """n = 30, half-bandwidth 3, and a rank-3 term on 7 scattered rows (positive core)."""
     rng = np.random.default_rng(7)
-    n = 30
-    M = _banded_spd(rng, n, 1, 1.0, 1.0)
-    K = _banded_spd(rng, n, 3, 4e5, 1e5)
-    C = (0.2 * M + 1e-4 * K + _banded_spd(rng, n, 2, 5.0, 0.0)).tocsr()
+    M, C, K = random_system(rng)
     rows = np.array([3, 5, 8, 11, 12, 20, 25])
     U = rng.standard_normal((rows.size, 3))
     D = np.diag([30.0, 10.0, 50.0])
     return M, C, K, (rows, U, D)
 
 
-def _points(n, n_w, nb):
-    """Moving points on 4 consecutive DOFs, off the rail now and then, smooth weights."""
-    k = np.arange(nb)
-    first = 4 + (k[None, :] // 40 + 3 * np.arange(n_w)[:, None]) % (n - 8)
-    dofs = first[..., None] + np.arange(4)[None, None, :]
-    ph = (k[None, :] % 40) / 40.0
-    N = np.stack([1 - ph, ph, 0.3 * ph * (1 - ph), -0.2 * ph * (1 - ph)], -1)
-    Nx = np.gradient(N, axis=1) / 0.1
-    Nxx = np.gradient(Nx, axis=1) / 0.1
-    off = (k[None, :] + 17 * np.arange(n_w)[:, None]) % 90 < 15
-    z = np.where(off[..., None], 0.0, 1.0)
-    return np.where(off[..., None], -1, dofs).astype(np.int64), N * z, Nx * z, Nxx * z
-
-
 def _reference(M, C, K, F, start, beta, gamma, point=None, Q=None, m_w=0.0, V=0.0):
-    """Column-by-column Newmark with dense complex solves (the moving mass in the matrices)."""
-    n, S, nb = M.shape[0], F.shape[1], F.shape[2]
-    X = np.zeros((3, n, S, nb), complex)
-    for s in range(S):
-        u, v, a = (np.zeros(n, complex) for _ in range(3))
-        for k in range(start[s], nb):
-            Mk, Ck, Kk, f = M.copy(), C.copy(), K.copy(), F[:, s, k].copy()
-            if point is not None:
-                dofs, N, Nx, Nxx = point
-                for j in range(dofs.shape[0]):
-                    ok = dofs[j, k] >= 0
-                    if not ok.any():
-                        continue
-                    d = dofs[j, k][ok]
-                    n_, nx, nxx = N[j, k][ok], Nx[j, k][ok], Nxx[j, k][ok]
-                    Mk[np.ix_(d, d)] += m_w * np.outer(n_, n_)
-                    Ck[np.ix_(d, d)] += 2 * V * m_w * np.outer(n_, nx)
-                    Kk[np.ix_(d, d)] += V * V * m_w * np.outer(n_, nxx)
-                    f[d] += n_ * Q[j, s, k]
-            zu = u + DT * v + (0.5 - beta) * DT**2 * a
-            zv = v + (1 - gamma) * DT * a
-            a = np.linalg.solve(Mk + gamma * DT * Ck + beta * DT**2 * Kk, f - Ck @ zv - Kk @ zu)
-            u = zu + beta * DT**2 * a
-            v = zv + gamma * DT * a
-            X[:, :, s, k] = u, v, a
-    return X
+    return columnwise_newmark(M, C, K, F, start, DT, beta, gamma, point, Q, m_w, V)
 
 
 def _dense(M, C, K, lowrank):
@@ -150,15 +106,9 @@ def test_moving_loads_and_moving_mass_with_the_low_rank_term(system, beta, gamma
     """The point forces ``N^T Q`` (m_w = 0) and the moving added mass, whose capacitance
     matrices and second solve are then those of the whole ``S`` (two Woodbury steps)."""
     M, C, K, lr = system
-    rng = np.random.default_rng(13)
-    n, S, nb, n_w, V = M.shape[0], 5, 150, 3, 40.0
-    point = _points(n, n_w, nb)
-    Q = _rand_c(rng, (n_w, S, nb)) * 1e3
-    fd = np.array([1, 20])
-    F = _rand_c(rng, (fd.size, S, nb)) * 1e2
-    start = np.array([0, 10, 10, 33, 70])
-    Fd = np.zeros((n, S, nb), complex)
-    np.add.at(Fd, fd, F)
+    n, V = M.shape[0], 40.0
+    point, Q, fd, F, Fd, start = moving_load_case(n)
+    nb = Fd.shape[2]
     ref = _reference(*_dense(M, C, K, lr), Fd, start, beta, gamma, point=point, Q=Q,
                      m_w=m_w, V=V)
     out = integrate_moving_mass(M, C, K, DT, beta, gamma, forcing_dofs=fd, forcing=F,
@@ -184,7 +134,7 @@ def test_a_zero_low_rank_term_is_the_banded_path_to_the_last_bit(system):
     n, S, nb, n_w = M.shape[0], 6, 120, 2
     fd = np.array([4, 17])
     F = _rand_c(rng, (fd.size, S, nb))
-    point = _points(n, n_w, nb)
+    point = moving_points(n, n_w, nb)
     Q = _rand_c(rng, (n_w, S, nb))
     w = _rand_c(rng, S)
     zero = (rows, U, np.zeros_like(D))
@@ -224,15 +174,11 @@ def _span(length=10.0, n_el=4):
     return ttb.Span(length=length, EI=EI, mass=MASS, damping=0.02, n_elements=n_el)
 
 
-def _car(**kw) -> ttb.Car:
-    return ttb.Car(dataclasses.replace(ttb.VehicleParams(), n_v=1, **kw))
-
-
 def _track_model() -> ttb.Model:
     """Two simply supported 10 m spans under the paper's track, two different cars."""
     bridge = ttb.Bridge(spans=[_span(), _span()], approach=5.0)
     track = dataclasses.replace(ttb.TrackParams(), l_r=30.0, l_re=2.0)
-    train = ttb.Train([_car(), _car(m_c=5.5e4, m_w=1.6e3, k_1=1.4e6, c_1=3.0e4, d_2=7.5,
+    train = ttb.Train([car(), car(m_c=5.5e4, m_w=1.6e3, k_1=1.4e6, c_1=3.0e4, d_2=7.5,
                                     l_v=20.0)])
     return ttb.Model(bridge=bridge, train=train, track=track, irregularity=None,
                      simulation=ttb.SimulationParams(t_after=0.3), damping="modal")
@@ -246,7 +192,7 @@ def _deck_model(train: ttb.Train) -> ttb.Model:
 
 
 MIXED = ttb.Train([ttb.SprungMass(mass=1.5e4, stiffness=3e6, damping=2e4, unsprung_mass=1e3),
-                   _car(), ttb.MovingForce(1e5)], gaps=[2.0, 1.0])
+                   car(), ttb.MovingForce(1e5)], gaps=[2.0, 1.0])
 
 
 def test_newmark_along_b_with_modal_damping_is_the_cwt_of_the_newmark_response():
@@ -288,36 +234,23 @@ def test_newmark_along_b_with_modal_damping_is_the_cwt_of_the_newmark_response()
 # ------------------------------------------------------------------------------------------
 # end to end: method="cwt" with damping="modal" is the monolithic answer with that damping
 # ------------------------------------------------------------------------------------------
-def _compare(model, speed_kmh, xs, vehicles, **cwt):
-    mono = ttb.simulate(model, speed_kmh)
-    r = ttb.simulate(model, speed_kmh, method="cwt", **cwt)
-    err = {}
-    for x in xs:
-        err[f"disp@{x:g}"] = _rel(r.bridge_disp(x), mono.bridge_disp(x))
-        err[f"acc@{x:g}"] = _rel(r.bridge_acc(x), mono.bridge_acc(x))
-    for i in vehicles:
-        err[f"vehicle{i}"] = _rel(r.vehicle_acc(i), mono.vehicle_acc(i))
-    err["wheel_force"] = _rel(r["wheel_rail_force"], mono["wheel_rail_force"])
-    return mono, r, err
-
-
 def test_exact_coupling_on_a_modally_damped_viaduct_under_the_track():
     model = _track_model()
-    mono, r, err = _compare(model, 300.0, (5.0, 15.0), (0, 1), freq_range=(5.0, 50.0))
+    mono, r, err = compare_cwt(model, 300.0, (5.0, 15.0), (0, 1), freq_range=(5.0, 50.0))
     for k, v in err.items():  # measured: 5e-8 to 3e-6
         assert v < 1e-5, (k, v)
     assert r.info["converged"] and r.info["coupling"] == "exact"
     ray = ttb.simulate(dataclasses.replace(model, damping="rayleigh"), 300.0)
-    assert _rel(ray.bridge_acc(5.0), mono.bridge_acc(5.0)) > 100 * err["acc@5"]
+    assert rel(ray.bridge_acc(5.0), mono.bridge_acc(5.0)) > 100 * err["acc@5"]
 
 
 def test_exact_coupling_on_a_modally_damped_deck_under_a_mixed_train():
     model = _deck_model(MIXED)
-    mono, r, err = _compare(model, 150.0, (5.0, 15.0), (0, 1), **BANK)
+    mono, r, err = compare_cwt(model, 150.0, (5.0, 15.0), (0, 1), **BANK)
     for k, v in err.items():  # measured: 8e-9 to 6e-7
         assert v < 1e-5, (k, v)
     ray = ttb.simulate(dataclasses.replace(model, damping="rayleigh"), 150.0)
-    assert _rel(ray.bridge_acc(5.0), mono.bridge_acc(5.0)) > 100 * err["acc@5"]
+    assert rel(ray.bridge_acc(5.0), mono.bridge_acc(5.0)) > 100 * err["acc@5"]
 
 
 def test_paper_coupling_on_a_modally_damped_deck():
@@ -329,6 +262,6 @@ def test_paper_coupling_on_a_modally_damped_deck():
     r = ttb.simulate(model, 150.0, method="cwt", coupling="paper", residual=True, **BANK)
     assert r.info["converged"] and "moving added mass" in r.info["inertia_treatment"]
     for x in (5.0, 15.0):  # measured: 1e-6 (acceleration)
-        assert _rel(r.bridge_disp(x), mono.bridge_disp(x)) < 1e-4
-        assert _rel(r.bridge_acc(x), mono.bridge_acc(x)) < 1e-4
-    assert _rel(r.vehicle_acc(1), mono.vehicle_acc(1)) < 1e-4
+        assert rel(r.bridge_disp(x), mono.bridge_disp(x)) < 1e-4
+        assert rel(r.bridge_acc(x), mono.bridge_acc(x)) < 1e-4
+    assert rel(r.vehicle_acc(1), mono.vehicle_acc(1)) < 1e-4
