@@ -31,8 +31,8 @@ try:  # the compiled factor (optional: scipy's is the fallback)
 except ImportError:  # pragma: no cover
     _HAVE_NUMBA = False
 
-__all__ = ["base_factor", "base_inverse", "contact_inverse", "solve_base", "train_inverse",
-           "time_major", "dense"]
+__all__ = ["base_factor", "base_inverse", "contact_numbering", "contact_inverse",
+           "lowrank_window", "solve_base", "train_inverse", "time_major", "dense"]
 
 
 def dense(A) -> NDArray:
@@ -153,6 +153,40 @@ def solve_base(base: _Base, B: NDArray) -> NDArray:
     return cho_solve_banded((base.cb, False), B)  # pragma: no cover
 
 
+def contact_numbering(dofs: NDArray, active: NDArray, n: int
+                      ) -> tuple[NDArray, NDArray, int]:
+    """The DOFs that can be under wheels and how far apart they are at one step.
+
+    ``dofs`` (n_w, nt, 4) the DOFs under each wheel, ``active`` the same shape (the entries
+    that count). Returns ``used`` (ascending), ``cidx`` (n,) their numbers (-1: not a contact
+    DOF) and ``cw``, the widest spread of the numbers of the active entries of one step.
+    """
+    used = np.unique(dofs[active]).astype(np.int64)
+    cidx = np.full(n, -1, dtype=np.int64)
+    cidx[used] = np.arange(used.size)
+    if used.size == 0:
+        return used, cidx, 0
+    ci = cidx[np.where(active, dofs, used[0])]
+    hi = np.where(active, ci, -1).max(axis=(0, 2))
+    lo = np.where(active, ci, used.size).min(axis=(0, 2))
+    on = active.any(axis=(0, 2))
+    return used, cidx, int((hi - lo)[on].max()) if on.any() else 0
+
+
+def lowrank_window(Yc: NDArray, H: NDArray, cw: int) -> NDArray:
+    """The window ``W[c, o] = Yc[c] H^T Yc[c + o - cw]^T`` (0 outside the rows) of the
+    low-rank term ``Y H Y^T`` between contact DOFs, one diagonal at a time (no n_c x n_c
+    array)."""
+    nc = Yc.shape[0]
+    Zc = Yc @ H.T
+    out = np.zeros((nc, 2 * cw + 1))
+    for o in range(2 * cw + 1):
+        lo, hi = max(0, cw - o), min(nc, nc + cw - o)
+        if lo < hi:
+            out[lo:hi, o] = np.einsum("cr,cr->c", Zc[lo:hi], Yc[lo + o - cw:hi + o - cw])
+    return out
+
+
 def contact_inverse(base: _Base, used: NDArray, cw: int, G: NDArray | None = None,
                     lowrank: tuple[NDArray, NDArray] | None = None) -> NDArray:
     """``Gc[c, o] = G[used[c], used[c + o - cw]]``: the base inverse between the contact DOFs
@@ -187,13 +221,7 @@ def contact_inverse(base: _Base, used: NDArray, cw: int, G: NDArray | None = Non
     Gc = _cached(("window", int(cw), _digest(used)) + base.key, build, 8 * nc * (2 * cw + 1))
     if lowrank is not None:
         Y, H = lowrank
-        Yc = np.ascontiguousarray(Y[used])
-        Zc = Yc @ H
-        Gc = Gc.copy()
-        for o in range(2 * cw + 1):  # one diagonal of the window at a time
-            lo, hi = max(0, cw - o), min(nc, nc + cw - o)
-            if lo < hi:
-                Gc[lo:hi, o] -= np.einsum("cr,cr->c", Zc[lo:hi], Yc[lo + o - cw:hi + o - cw])
+        Gc = Gc - lowrank_window(np.ascontiguousarray(Y[used]), H, cw)
     return Gc
 
 

@@ -73,6 +73,7 @@ from ttb.solvers._factor import (
     base_factor,
     base_inverse,
     contact_inverse,
+    contact_numbering,
     solve_base,
     time_major,
     train_inverse,
@@ -227,14 +228,8 @@ class Stepper:
         widest spread of those numbers under the wheels of one step."""
         if self._win is None:
             it = self._interp
-            act = self.on[..., None] & (it.dofs >= 0)
-            used = np.unique(it.dofs[act]).astype(np.int64)
-            cidx = np.full(self.n, -1, dtype=np.int64)
-            cidx[used] = np.arange(used.size)
-            ci = cidx[np.where(act, it.dofs, used[0] if used.size else 0)]
-            hi = np.where(act, ci, -1).max(axis=(0, 2))
-            lo = np.where(act, ci, used.size).min(axis=(0, 2))
-            cw = int(max(0, (hi - lo).max())) if used.size else 0
+            used, cidx, cw = contact_numbering(it.dofs, self.on[..., None] & (it.dofs >= 0),
+                                               self.n)
             if used.size == 0:
                 Gc = np.zeros((1, 1))
             elif self.dense:

@@ -106,6 +106,7 @@ from numba import njit
 from numpy.typing import NDArray
 from scipy.linalg import cho_solve_banded, cholesky_banded
 
+from ttb.solvers._factor import contact_numbering, lowrank_window
 from ttb.solvers.wdomain._simd import (
     pgetf,
     pgeti,
@@ -350,18 +351,11 @@ def contact_key(fac: Factor, dt, beta, gamma, V, m_w, n_w, nb) -> tuple:
             int(n_w), int(nb))
 
 
-def _contact_window(fac: Factor, dofs: NDArray, used: NDArray, cidx: NDArray
-                    ) -> tuple[NDArray, int]:
+def _contact_window(fac: Factor, used: NDArray, cw: int) -> NDArray:
     """``S^-1`` between the contact DOFs that can be under wheels at the same step:
-    ``Gc[c, o] = (S^-1 e_{used[c]})[used[c + o - cw]]`` (``cw`` the widest spread of the
-    contact numbers of one step), from banded solves of blocks of columns: ``n_c (2 cw + 1)``
-    numbers, no ``n x n_c`` array. ``S^-1 = S0^-1 - Y H Y^T`` with the low-rank damping."""
-    act = dofs >= 0
-    ci = np.where(act, cidx[np.where(act, dofs, used[0])], 0)
-    hi = np.where(act, ci, -1).max(axis=(0, 2))
-    lo = np.where(act, ci, used.size).min(axis=(0, 2))
-    on = act.any(axis=(0, 2))
-    cw = int((hi - lo)[on].max()) if on.any() else 0
+    ``Gc[c, o] = (S^-1 e_{used[c]})[used[c + o - cw]]`` (:func:`contact_numbering`), from
+    banded solves of blocks of columns: ``n_c (2 cw + 1)`` numbers, no ``n x n_c`` array.
+    ``S^-1 = S0^-1 - Y H Y^T`` with the low-rank damping."""
     nc, n = used.size, fac.n
     off = np.arange(-cw, cw + 1)
     Gc = np.zeros((nc, 2 * cw + 1))
@@ -376,13 +370,8 @@ def _contact_window(fac: Factor, dofs: NDArray, used: NDArray, cidx: NDArray
         rows = used[np.clip(c2, 0, nc - 1)]
         Gc[c] = np.where(ok, X[rows, np.arange(c.size)[:, None]], 0.0)
     if fac.rank:  # S^-1 = S0^-1 - Y H Y^T (the low-rank damping term)
-        Yu = fac.lr_Y[used]
-        Zu = Yu @ fac.lr_H.T  # row c: H Y[used[c]]
-        for o in range(2 * cw + 1):  # one diagonal of the window at a time
-            a, b = max(0, cw - o), min(nc, nc + cw - o)
-            if a < b:
-                Gc[a:b, o] -= np.einsum("cr,cr->c", Zu[a:b], Yu[a + o - cw:b + o - cw])
-    return np.ascontiguousarray(Gc), cw
+        Gc -= lowrank_window(fac.lr_Y[used], fac.lr_H, cw)
+    return np.ascontiguousarray(Gc)
 
 
 def prepare_contact(fac: Factor, dofs, N, Nx, Nxx, dt, beta, gamma, V, m_w) -> Contact:
@@ -395,11 +384,9 @@ def prepare_contact(fac: Factor, dofs, N, Nx, Nxx, dt, beta, gamma, V, m_w) -> C
     mw = np.ascontiguousarray(np.broadcast_to(np.asarray(m_w, dtype=float), (n_w,)))
     implicit = bool(np.any(mw > 0))
     n = fac.n
-    used = np.unique(dofs[dofs >= 0])
-    cidx = np.zeros(n, dtype=np.int64)
-    cidx[used] = np.arange(used.size)
+    used, cidx, cw = contact_numbering(dofs, dofs >= 0, n)
     if implicit and used.size:
-        Gc, cw = _contact_window(fac, dofs, used, cidx)
+        Gc = _contact_window(fac, used, cw)
     else:
         Gc, cw = np.zeros((1, 1)), 0
     mk = _count_active(dofs)
