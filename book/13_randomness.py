@@ -97,7 +97,7 @@
 # 50) so that the roughest realisations are counted instead of dropped (see "How far the
 # linear contact holds").
 
-# %%
+# %% tags=["hide-input"]
 import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown
